@@ -1,0 +1,111 @@
+"""Command line: ``secr-env model|...``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import typing
+from collections.abc import Sequence
+from typing import Any
+
+from secr_env.model.params import PRESETS, RobotParams
+
+
+def install_mujoco_warning_handler() -> None:
+    """Route MuJoCo warnings to stderr instead of ``MUJOCO_LOG.TXT`` in the working directory."""
+    import mujoco
+
+    def _warn(msg: bytes | str) -> None:
+        text = msg.decode() if isinstance(msg, bytes) else msg
+        print(f"MuJoCo warning: {text.strip()}", file=sys.stderr)
+
+    mujoco.set_mju_user_warning(_warn)
+
+
+def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
+    """Parse ``NAME=VALUE`` strings into typed :class:`RobotParams` overrides.
+
+    Raises ``ValueError`` for an unknown name or a value of the wrong type.
+    """
+    hints = typing.get_type_hints(RobotParams)
+    out: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise ValueError(f"--set expects NAME=VALUE, got {item!r}")
+        name, raw = (s.strip() for s in item.split("=", 1))
+        if name not in hints or name.startswith("_"):
+            allowed = sorted(h for h in hints if not h.startswith("_"))
+            raise ValueError(f"unknown robot parameter {name!r}; allowed: {allowed}")
+        kind = hints[name]
+        try:
+            if kind is bool:
+                if raw.lower() not in ("true", "false", "1", "0", "yes", "no"):
+                    raise ValueError(raw)
+                out[name] = raw.lower() in ("true", "1", "yes")
+            elif kind is int:
+                out[name] = int(raw)
+            elif kind is float:
+                out[name] = float(raw)
+            else:
+                out[name] = raw
+        except ValueError:
+            raise ValueError(f"invalid value for {name}: {raw!r} is not a {kind}") from None
+    return out
+
+
+def _cmd_model(args: argparse.Namespace) -> int:
+    from secr_env._io import write_text_atomic
+    from secr_env.model import build_scene_spec, preset
+    from secr_env.model.summary import format_summary, summarize
+
+    params = preset(args.variant, **parse_overrides(args.set))
+    spec = build_scene_spec(params)
+    model = spec.compile()
+    xml = spec.to_xml()
+    if args.output:
+        write_text_atomic(args.output, xml)
+    summary = summarize(params, model)
+    if args.output:
+        summary["output"] = str(args.output)
+    if args.json:
+        print(json.dumps(summary, indent=2, sort_keys=True))
+    else:
+        print(format_summary(summary))
+        if args.output:
+            print(f"wrote {args.output}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="secr-env", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    m = sub.add_parser("model", help="generate a robot scene as MJCF and print its summary")
+    m.add_argument("--variant", choices=sorted(PRESETS), default="secr")
+    m.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="override a RobotParams field (repeatable), e.g. --set n_disks=12",
+    )
+    m.add_argument("-o", "--output", help="MJCF file to write (atomically)")
+    m.add_argument("--json", action="store_true", help="print the summary as JSON")
+    m.set_defaults(func=_cmd_model)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    install_mujoco_warning_handler()
+    try:
+        return int(args.func(args))
+    except ValueError as exc:
+        print(f"secr-env: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,137 @@
+"""Index bookkeeping and state read-out for a compiled rolling-disk robot.
+
+:class:`RobotIndex` resolves every named element once (ids, qpos/qvel addresses) so that the
+hot path reads MuJoCo arrays with fancy indexing only. All outputs are fresh numpy arrays in SI
+units (never views into ``MjData``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from secr_env.model import names as nm
+from secr_env.model.params import RobotParams
+
+
+@dataclass(frozen=True)
+class RobotIndex:
+    """Addresses of the robot's elements in a compiled model."""
+
+    params: RobotParams
+    axes: tuple[str, ...]
+    disk_body: np.ndarray
+    """(N,) body ids of the disks."""
+    hinge_a_qpos: np.ndarray
+    """(J, A) qpos addresses of the rolling hinges at disk j (A = number of rolling axes)."""
+    hinge_b_qpos: np.ndarray
+    hinge_a_dof: np.ndarray
+    hinge_b_dof: np.ndarray
+    slide_qpos: np.ndarray
+    """(J,) qpos addresses of the contraction slides."""
+    slide_dof: np.ndarray
+    radius_ratio: np.ndarray
+    """(J,) r_j / r_{j+1}."""
+    tendon: np.ndarray
+    """(3,) tendon ids in action order."""
+    actuator: np.ndarray
+    """(3,) actuator ids in action order."""
+    tip_site: int
+    base_site: int
+    pulley_radius_m: float
+
+    @classmethod
+    def from_model(cls, model: mujoco.MjModel, params: RobotParams) -> RobotIndex:
+        axes = ("x", "y") if params.rolling_axes == "two" else ("y",)
+        nj = params.n_joints
+
+        def jid(name: str) -> int:
+            return model.joint(name).id
+
+        a_ids = np.array([[jid(nm.roll_hinge(j, ax, "a")) for ax in axes] for j in range(nj)])
+        b_ids = np.array([[jid(nm.roll_hinge(j, ax, "b")) for ax in axes] for j in range(nj)])
+        s_ids = np.array([jid(nm.contraction_slide(j)) for j in range(nj)])
+        r = np.array(params.rolling_radii_m())
+        return cls(
+            params=params,
+            axes=axes,
+            disk_body=np.array([model.body(nm.disk(n)).id for n in range(params.n_disks)]),
+            hinge_a_qpos=model.jnt_qposadr[a_ids],
+            hinge_b_qpos=model.jnt_qposadr[b_ids],
+            hinge_a_dof=model.jnt_dofadr[a_ids],
+            hinge_b_dof=model.jnt_dofadr[b_ids],
+            slide_qpos=model.jnt_qposadr[s_ids],
+            slide_dof=model.jnt_dofadr[s_ids],
+            radius_ratio=r[:-1] / r[1:],
+            tendon=np.array([model.tendon(t).id for t in nm.TENDONS]),
+            actuator=np.array([model.actuator(a).id for a in nm.ACTUATORS]),
+            tip_site=model.site(nm.TIP_SITE).id,
+            base_site=model.site(nm.BASE_SITE).id,
+            pulley_radius_m=params.pulley_radius_m,
+        )
+
+    # --- read-out ------------------------------------------------------------------------
+    def disk_centers(self, data: mujoco.MjData) -> np.ndarray:
+        """Disk-centre positions in the world frame, m, shape (N, 3)."""
+        return data.xpos[self.disk_body].copy()
+
+    def rolling_angles(self, data: mujoco.MjData) -> np.ndarray:
+        """Total rolling angle of every joint about each rolling axis, rad, shape (J, A)."""
+        return data.qpos[self.hinge_a_qpos] + data.qpos[self.hinge_b_qpos]
+
+    def rolling_rates(self, data: mujoco.MjData) -> np.ndarray:
+        """Rates of :meth:`rolling_angles`, rad/s, shape (J, A)."""
+        return data.qvel[self.hinge_a_dof] + data.qvel[self.hinge_b_dof]
+
+    def contraction(self, data: mujoco.MjData) -> np.ndarray:
+        """Axial shortening of every joint (>= 0 when contracted), m, shape (J,)."""
+        return -data.qpos[self.slide_qpos]
+
+    def contraction_rates(self, data: mujoco.MjData) -> np.ndarray:
+        """Rate of :meth:`contraction`, m/s, shape (J,)."""
+        return -data.qvel[self.slide_dof]
+
+    def rolling_violation(self, data: mujoco.MjData) -> float:
+        """Largest violation of the pure-rolling coupling ``beta - rho alpha``, rad."""
+        a = data.qpos[self.hinge_a_qpos]
+        b = data.qpos[self.hinge_b_qpos]
+        return float(np.max(np.abs(b - self.radius_ratio[:, None] * a)))
+
+    def tendon_lengths(self, data: mujoco.MjData) -> np.ndarray:
+        """Lengths of the bending and both contraction tendons, m, shape (3,)."""
+        return data.ten_length[self.tendon].copy()
+
+    def tendon_tensions(self, data: mujoco.MjData) -> np.ndarray:
+        """Tendon tensions from the servos (>= 0), N, shape (3,)."""
+        return data.actuator_force[self.actuator] / self.pulley_radius_m
+
+    def tip_pos(self, data: mujoco.MjData) -> np.ndarray:
+        """Tip position in the world frame, m, shape (3,)."""
+        return data.site_xpos[self.tip_site].copy()
+
+    def tip_axis(self, data: mujoco.MjData) -> np.ndarray:
+        """Unit vector of the tip's tube axis in the world frame, shape (3,)."""
+        return data.site_xmat[self.tip_site].reshape(3, 3)[:, 2].copy()
+
+    def length(self, data: mujoco.MjData) -> float:
+        """Distance from the base face to the tip face, m (the robot's current length)."""
+        return float(np.linalg.norm(data.site_xpos[self.tip_site] - data.site_xpos[self.base_site]))
+
+    # --- write --------------------------------------------------------------------------
+    def set_rolling_angles(self, data: mujoco.MjData, theta: np.ndarray) -> None:
+        """Set joint angles so that joint j rolls by ``theta[j, axis]`` under pure rolling.
+
+        ``theta`` has shape (J, A) or (J,) (applied to the last axis, y: bending in the x-z
+        notch plane). Hinge a takes ``theta / (1 + rho)`` and hinge b ``rho theta / (1 + rho)``.
+        Call ``mujoco.mj_forward`` afterwards.
+        """
+        th = np.asarray(theta, dtype=float)
+        if th.ndim == 1:
+            full = np.zeros(self.hinge_a_qpos.shape)
+            full[:, -1] = th
+            th = full
+        rho = self.radius_ratio[:, None]
+        data.qpos[self.hinge_a_qpos] = th / (1.0 + rho)
+        data.qpos[self.hinge_b_qpos] = rho * th / (1.0 + rho)
