@@ -116,8 +116,16 @@ class RobotIndex:
         return data.site_xmat[self.tip_site].reshape(3, 3)[:, 2].copy()
 
     def length(self, data: mujoco.MjData) -> float:
-        """Distance from the base face to the tip face, m (the robot's current length)."""
-        return float(np.linalg.norm(data.site_xpos[self.tip_site] - data.site_xpos[self.base_site]))
+        """Backbone length from the base face to the tip face, m.
+
+        Base-face-to-first-centre + the centre-to-centre polyline + last-centre-to-tip-face:
+        pure rolling keeps it constant, contraction shortens it.
+        """
+        c = data.xpos[self.disk_body]
+        ends = np.linalg.norm(c[0] - data.site_xpos[self.base_site]) + np.linalg.norm(
+            data.site_xpos[self.tip_site] - c[-1]
+        )
+        return float(ends + np.linalg.norm(np.diff(c, axis=0), axis=1).sum())
 
     # --- write --------------------------------------------------------------------------
     def set_rolling_angles(self, data: mujoco.MjData, theta: np.ndarray) -> None:

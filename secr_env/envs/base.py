@@ -1,0 +1,274 @@
+"""Common gymnasium environment for the rolling-disk robots.
+
+Control: 3 servo commands at ``1 / (timestep * frame_skip)`` Hz (default 2 ms x 10 = 50 Hz).
+Subclasses add the task: target sampling, task observations, reward terms and success.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from secr_env.model.params import RobotParams, preset
+from secr_env.sim.simulation import SceneHook, Simulation
+
+# Observation bounds (finite, so the Box is bounded): rates are clipped to these.
+_MAX_RATE_RAD_S = 50.0
+_MAX_CONTRACTION_RATE_M_S = 1.0
+_MAX_POS_M = 1.0
+
+
+class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
+    """Base class: robot, servos, observation of the robot state, rendering, divergence.
+
+    Args:
+        variant: robot preset (``"secr"``, ``"ccecr"``, ``"ccecr_full"``).
+        robot: overrides of :class:`~secr_env.model.params.RobotParams` fields.
+        frame_skip: physics steps per environment step.
+        render_mode: ``"rgb_array"``, ``"depth_array"`` or ``"human"``.
+        width, height: frame size in pixels.
+        camera_name: a camera of the scene (``side_view``, ``front_view``,
+            ``perspective_view``).
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 50}
+
+    def __init__(
+        self,
+        variant: str = "secr",
+        robot: dict[str, Any] | None = None,
+        frame_skip: int = 10,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        camera_name: str = "side_view",
+        scene_hook: SceneHook | None = None,
+    ) -> None:
+        if robot is not None and not isinstance(robot, dict):
+            raise ValueError(f"invalid robot={robot!r}: allowed a dict of RobotParams fields")
+        self._init_kwargs = {
+            "variant": variant,
+            "robot": dict(robot or {}),
+            "frame_skip": frame_skip,
+            "render_mode": render_mode,
+            "width": width,
+            "height": height,
+            "camera_name": camera_name,
+        }
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"invalid render_mode={render_mode!r}: allowed "
+                f"{self.metadata['render_modes']} or None"
+            )
+        self.params: RobotParams = preset(variant, **(robot or {}))
+        self.sim = Simulation(self.params, frame_skip=frame_skip, scene_hook=scene_hook)
+        self.model = self.sim.model
+        self.data = self.sim.data
+        self.idx = self.sim.idx
+        if camera_name not in [self.model.camera(i).name for i in range(self.model.ncam)]:
+            raise ValueError(
+                f"invalid camera_name={camera_name!r}: allowed "
+                f"{[self.model.camera(i).name for i in range(self.model.ncam)]}"
+            )
+        self.render_mode = render_mode
+        self.width, self.height, self.camera_name = int(width), int(height), camera_name
+        self._renderer: mujoco.Renderer | None = None
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.sim.control_dt))}
+
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
+        lo, hi = self._robot_obs_bounds()
+        tlo, thi = self._task_obs_bounds()
+        self.observation_space = spaces.Box(
+            np.concatenate([lo, tlo]).astype(np.float32),
+            np.concatenate([hi, thi]).astype(np.float32),
+            dtype=np.float32,
+        )
+        self._last_action = np.full(3, -1.0)
+
+    # --- observation ---------------------------------------------------------------------
+    def _robot_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        p = self.params
+        na = len(self.idx.axes) * p.n_joints
+        nj = p.n_joints
+        ang = np.full(na, 1.2 * p.notch_angle_rad)
+        con = np.array(p.max_contraction_m()) * 1.2
+        tlen = 2.0 * p.length_m()
+        hi = np.concatenate(
+            [
+                ang,
+                np.full(na, _MAX_RATE_RAD_S),
+                con,
+                np.full(nj, _MAX_CONTRACTION_RATE_M_S),
+                np.full(3, tlen),
+                np.ones(3),
+                np.full(3, p.max_tendon_tension_n()),
+                np.full(3, _MAX_POS_M),
+                np.ones(3),
+            ]
+        )
+        lo = -hi
+        lo[2 * na : 2 * na + nj] = -0.2 * con  # contraction is >= 0 but allow limit softness
+        lo[2 * na + 2 * nj : 2 * na + 2 * nj + 3] = 0.0  # tendon lengths
+        lo[2 * na + 2 * nj + 6 : 2 * na + 2 * nj + 9] = 0.0  # tensions
+        return lo, hi
+
+    def _robot_obs(self) -> np.ndarray:
+        s, d = self.idx, self.data
+        return np.concatenate(
+            [
+                s.rolling_angles(d).ravel(),
+                s.rolling_rates(d).ravel(),
+                s.contraction(d),
+                s.contraction_rates(d),
+                s.tendon_lengths(d),
+                2.0 * self.sim.setpoint_rad / self.sim.servo_range_rad - 1.0,
+                s.tendon_tensions(d),
+                s.tip_pos(d),
+                s.tip_axis(d),
+            ]
+        )
+
+    def _get_obs(self) -> np.ndarray:
+        obs = np.concatenate([self._robot_obs(), self._task_obs()])
+        return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(
+            np.float32
+        )
+
+    # --- task hooks (override) -----------------------------------------------------------
+    def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros(0), np.zeros(0)
+
+    def _task_obs(self) -> np.ndarray:
+        return np.zeros(0)
+
+    def _task_reset(self) -> None:
+        """Sample the task (target, object) from ``self.np_random``."""
+
+    def _task_step(self) -> tuple[dict[str, float], bool, bool]:
+        """Reward terms, success, terminated after a physics step."""
+        return {}, False, False
+
+    def _task_info(self) -> dict[str, Any]:
+        return {}
+
+    # --- gymnasium API -------------------------------------------------------------------
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        self.sim.reset()
+        self._last_action = np.full(3, -1.0)
+        self._task_reset()
+        mujoco.mj_forward(self.model, self.data)
+        return self._get_obs(), self._info({}, False)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (3,):
+            raise ValueError(
+                f"invalid action shape {a.shape}: allowed (3,) = [bending servo, "
+                "contraction servo A, contraction servo B]"
+            )
+        if not np.all(np.isfinite(a)):
+            raise ValueError(
+                f"invalid action {a.tolist()}: NaN or inf (allowed finite values, "
+                "clipped to [-1, 1])"
+            )
+        a = np.clip(a, -1.0, 1.0)
+        self.sim.step(self.sim.action_to_angle(a))
+        self._last_action = a
+        if self.sim.unstable:
+            terms = {k: 0.0 for k in self._reward_term_names()}
+            info = self._info(terms, False)
+            return self._safe_obs(), 0.0, False, True, info
+        terms, success, terminated = self._task_step()
+        reward = float(sum(terms.values()))
+        return self._get_obs(), reward, bool(terminated), False, self._info(terms, success)
+
+    def _safe_obs(self) -> np.ndarray:
+        obs = np.nan_to_num(np.concatenate([self._robot_obs(), self._task_obs()]))
+        return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(
+            np.float32
+        )
+
+    def _reward_term_names(self) -> tuple[str, ...]:
+        return ()
+
+    def _info(self, terms: dict[str, float], success: bool) -> dict[str, Any]:
+        info: dict[str, Any] = {
+            "is_success": bool(success),
+            "tip_pos": self.idx.tip_pos(self.data),
+            "length": self.idx.length(self.data),
+            "sim_unstable": bool(self.sim.unstable),
+            "time": float(self.data.time),
+        }
+        info.update({f"reward_{k}": float(v) for k, v in terms.items()})
+        info.update(self._task_info())
+        return info
+
+    def disk_centers(self) -> np.ndarray:
+        """Disk-centre positions in the world frame, m, shape (n_disks, 3)."""
+        return self.idx.disk_centers(self.data)
+
+    # --- rendering -----------------------------------------------------------------------
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode=...")
+            return None
+        if self.render_mode == "human":
+            if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+                raise RuntimeError(
+                    "render_mode='human' needs a display (DISPLAY is not set); "
+                    "use render_mode='rgb_array' with MUJOCO_GL=egl instead"
+                )
+            raise RuntimeError("render_mode='human' is not supported yet; use 'rgb_array'")
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, height=self.height, width=self.width)
+        r = self._renderer
+        if self.render_mode == "depth_array":
+            r.enable_depth_rendering()
+        r.update_scene(self.data, camera=self.camera_name)
+        frame = r.render()
+        if self.render_mode == "depth_array":
+            r.disable_depth_rendering()
+        return frame.copy()
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # --- pickling: rebuild from constructor arguments, then restore the state -------------
+    def __getstate__(self) -> dict[str, Any]:
+        return {
+            "kwargs": self._extra_kwargs() | self._init_kwargs,
+            "state": self.sim.get_state(),
+            "task": self._task_state(),
+            "rng": self._np_random.bit_generator.state if self._np_random else None,
+            "last_action": self._last_action.copy(),
+            "unstable": self.sim.unstable,
+        }
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(**state["kwargs"])  # type: ignore[misc]
+        self.sim.set_state(state["state"])
+        self._set_task_state(state["task"])
+        if state["rng"] is not None:
+            self._np_random = np.random.Generator(np.random.PCG64())
+            self._np_random.bit_generator.state = state["rng"]
+        self._last_action = state["last_action"]
+        self.sim.unstable = state["unstable"]
+
+    def _extra_kwargs(self) -> dict[str, Any]:
+        return {}
+
+    def _task_state(self) -> Any:
+        return None
+
+    def _set_task_state(self, state: Any) -> None:
+        pass

@@ -1,0 +1,31 @@
+"""Versioned environment ids, registered with gymnasium on ``import secr_env``."""
+
+from __future__ import annotations
+
+import gymnasium
+
+# Episode lengths at the default 50 Hz control rate.
+ENV_SPECS = {
+    "Bend": ("secr_env.envs.reach:BendEnv", 200),
+    "Contract": ("secr_env.envs.reach:ContractEnv", 150),
+}
+VARIANTS = {"SECR": "secr", "CCECR": "ccecr"}
+
+
+def env_ids() -> list[str]:
+    """Every registered id, e.g. ``SECR-Bend-v0``."""
+    return [f"{v}-{task}-v0" for v in VARIANTS for task in ENV_SPECS]
+
+
+def register_all() -> None:
+    for prefix, variant in VARIANTS.items():
+        for task, (entry_point, steps) in ENV_SPECS.items():
+            env_id = f"{prefix}-{task}-v0"
+            if env_id in gymnasium.registry:
+                continue
+            gymnasium.register(
+                id=env_id,
+                entry_point=entry_point,
+                max_episode_steps=steps,
+                kwargs={"variant": variant},
+            )

@@ -1,0 +1,106 @@
+"""A compiled robot scene with servo rate limiting and divergence detection.
+
+:class:`Simulation` owns one ``MjModel``/``MjData`` pair, compiled once; :meth:`reset` restores
+the initial state without recompiling. Servo commands are rate limited here, once per control
+step (sampled rate limiter): the set-point moves towards the command by at most
+``servo_speed_rad_s * control_dt`` per control step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+from secr_env.model.generator import build_scene_spec
+from secr_env.model.params import RobotParams
+from secr_env.sim.robot import RobotIndex
+
+SceneHook = Callable[[mujoco.MjSpec], None]
+
+
+class Simulation:
+    """Robot scene, stepped in control steps of ``frame_skip`` physics steps.
+
+    Args:
+        params: robot parameters.
+        frame_skip: physics steps per control step (>= 1).
+        scene_hook: optional function that adds task elements (objects, supports) to the scene
+            spec before it is compiled.
+    """
+
+    def __init__(
+        self, params: RobotParams, frame_skip: int = 10, scene_hook: SceneHook | None = None
+    ) -> None:
+        if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
+            raise ValueError(f"invalid frame_skip={frame_skip!r}: allowed an integer >= 1")
+        self.params = params
+        self.frame_skip = frame_skip
+        spec = build_scene_spec(params)
+        if scene_hook is not None:
+            scene_hook(spec)
+        self.spec = spec
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.idx = RobotIndex.from_model(self.model, params)
+        self.servo_range_rad = self.model.actuator_ctrlrange[self.idx.actuator, 1].copy()
+        self.control_dt = self.model.opt.timestep * frame_skip
+        self._max_servo_step = params.servo_speed_rad_s * self.control_dt
+        self.setpoint_rad = np.zeros(3)
+        self.unstable = False
+        # Wrappers of data.warning are views; building them is what costs (20 us each).
+        self._warnings = [self.data.warning[i] for i in range(len(self.data.warning))]
+        self.reset()
+
+    def reset(self) -> None:
+        """Back to the home keyframe: straight robot, servos at rest, time 0."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, 0)
+        self.setpoint_rad[:] = 0.0
+        self.unstable = False
+        mujoco.mj_forward(self.model, self.data)
+
+    def action_to_angle(self, action: np.ndarray) -> np.ndarray:
+        """Map normalised commands in [-1, 1] linearly onto each servo's range, rad, shape (3,)."""
+        return 0.5 * (np.clip(action, -1.0, 1.0) + 1.0) * self.servo_range_rad
+
+    def step(self, target_rad: np.ndarray) -> bool:
+        """Advance one control step towards servo angles ``target_rad`` (rad, shape (3,)).
+
+        Returns ``True`` if the simulation diverged (a MuJoCo warning or a non-finite state);
+        stepping stops at the first bad physics step, so the state is never one that MuJoCo
+        silently reset.
+        """
+        delta = np.clip(target_rad - self.setpoint_rad, -self._max_servo_step, self._max_servo_step)
+        self.setpoint_rad = np.clip(self.setpoint_rad + delta, 0.0, self.servo_range_rad)
+        self.data.ctrl[self.idx.actuator] = self.setpoint_rad
+        before = self._warning_count()
+        for _ in range(self.frame_skip):
+            mujoco.mj_step(self.model, self.data)
+            if self._warning_count() != before:
+                self.unstable = True
+                break
+        if not self.unstable and not (
+            np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))
+        ):
+            self.unstable = True
+        return self.unstable
+
+    def _warning_count(self) -> int:
+        return int(sum(w.number for w in self._warnings))
+
+    def get_state(self) -> np.ndarray:
+        """Integration state (mjSTATE_INTEGRATION, warm start included) + servo set-points."""
+        size = mujoco.mj_stateSize(self.model, mujoco.mjtState.mjSTATE_INTEGRATION)
+        state = np.empty(size)
+        mujoco.mj_getState(self.model, self.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        return np.concatenate([state, self.setpoint_rad])
+
+    def set_state(self, state: np.ndarray) -> None:
+        """Restore a state from :meth:`get_state`."""
+        mujoco.mj_setState(
+            self.model, self.data, np.asarray(state[:-3]), mujoco.mjtState.mjSTATE_INTEGRATION
+        )
+        self.setpoint_rad = np.array(state[-3:], dtype=float)
+        self.data.ctrl[self.idx.actuator] = self.setpoint_rad
+        mujoco.mj_forward(self.model, self.data)

@@ -1,0 +1,1 @@
+"""Tasks: target sampling and quantities on top of the simulation layer."""

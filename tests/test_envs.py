@@ -1,0 +1,210 @@
+"""Gymnasium environments: checkers, determinism, bad input, divergence, rendering."""
+
+import pickle
+import subprocess
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import secr_env
+
+IDS = secr_env.env_ids()
+
+
+@pytest.fixture(scope="module", params=IDS)
+def env(request):
+    e = gym.make(request.param)
+    yield e
+    e.close()
+
+
+def test_all_ids_registered():
+    assert set(IDS) == {"SECR-Bend-v0", "SECR-Contract-v0", "CCECR-Bend-v0", "CCECR-Contract-v0"}
+    for i in IDS:
+        assert gym.spec(i).max_episode_steps > 0
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_gymnasium_checker_passes_without_warnings(env_id, recwarn):
+    e = gym.make(env_id)
+    check_env(e.unwrapped, skip_render_check=True)
+    ours = [w for w in recwarn if "secr_env" in str(w.filename)]
+    assert not ours, [str(w.message) for w in ours]
+
+
+def test_spaces_and_observation(env):
+    assert env.action_space == gym.spaces.Box(-1, 1, (3,), np.float32)
+    obs, info = env.reset(seed=1)
+    assert obs.dtype == env.observation_space.dtype
+    assert np.all(np.isfinite(env.observation_space.low))
+    assert np.all(np.isfinite(env.observation_space.high))
+    rng = np.random.default_rng(0)
+    history = [obs]
+    for episode in range(3):  # targets change between episodes only
+        obs, _ = env.reset(seed=10 + episode)
+        for _ in range(25):
+            obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 3).astype(np.float32))
+            assert env.observation_space.contains(obs)
+            assert isinstance(r, float) and isinstance(term, bool) and isinstance(trunc, bool)
+            history.append(obs)
+    h = np.array(history)
+    constant = np.flatnonzero(np.ptp(h, axis=0) == 0)
+    assert constant.size == 0, f"constant observation element(s) {constant}"
+
+
+def test_reward_is_sum_of_terms_and_info_is_copied(env):
+    env.reset(seed=3)
+    _, r, _, _, info = env.step(np.ones(3, np.float32))
+    terms = [v for k, v in info.items() if k.startswith("reward_")]
+    assert terms and r == pytest.approx(sum(terms))
+    for key in ("is_success", "tip_pos", "length", "sim_unstable"):
+        assert key in info
+    tip = info["tip_pos"]
+    env.step(-np.ones(3, np.float32))
+    assert not np.shares_memory(tip, env.unwrapped.data.site_xpos)
+    centres = env.unwrapped.disk_centers()
+    assert centres.shape == (env.unwrapped.params.n_disks, 3)
+
+
+def _rollout(env_id, seed, n=200):
+    e = gym.make(env_id)
+    obs, _ = e.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    out = [obs.tobytes()]
+    for _ in range(n):
+        obs, r, term, trunc, info = e.step(rng.uniform(-1, 1, 3).astype(np.float32))
+        out.append(
+            obs.tobytes()
+            + np.float64(r).tobytes()
+            + repr(sorted((k, np.asarray(v).tobytes()) for k, v in info.items())).encode()
+        )
+        if term or trunc:
+            obs, _ = e.reset()
+            out.append(obs.tobytes())
+    return out
+
+
+@pytest.mark.parametrize("env_id", ["SECR-Contract-v0", "CCECR-Bend-v0"])
+def test_same_seed_bit_identical_across_episode_boundary_and_processes(env_id):
+    # 200 steps cross the Contract episode boundary (150 steps).
+    a = _rollout(env_id, 7)
+    assert a == _rollout(env_id, 7)
+    code = (
+        "import sys, hashlib; sys.path.insert(0, 'tests'); from test_envs import _rollout; "
+        f"print(hashlib.sha256(b''.join(_rollout('{env_id}', 7))).hexdigest())"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    import hashlib
+
+    assert r.stdout.strip() == hashlib.sha256(b"".join(a)).hexdigest()
+
+
+def test_reset_after_steps_equals_fresh_reset():
+    e1, e2 = gym.make("SECR-Bend-v0"), gym.make("SECR-Bend-v0")
+    e1.reset(seed=5)
+    for _ in range(30):
+        e1.step(np.ones(3, np.float32))
+    o1, i1 = e1.reset(seed=11)
+    o2, i2 = e2.reset(seed=11)
+    assert o1.tobytes() == o2.tobytes()
+    np.testing.assert_array_equal(i1["target"], i2["target"])
+
+
+def test_pickle_round_trip_continues_identically():
+    e = gym.make("SECR-Bend-v0").unwrapped
+    e.reset(seed=2)
+    for _ in range(10):
+        e.step(np.array([0.5, -1, 0.2], np.float32))
+    clone = pickle.loads(pickle.dumps(e))
+    for _ in range(10):
+        a = np.array([1.0, 0.3, -0.4], np.float32)
+        o1, r1, *_ = e.step(a)
+        o2, r2, *_ = clone.step(a)
+        assert o1.tobytes() == o2.tobytes() and r1 == r2
+
+
+@pytest.mark.parametrize(
+    "action", [np.array([np.nan, 0, 0]), np.array([0, np.inf, 0]), np.array([0, 0, -np.inf])]
+)
+def test_non_finite_action_raises(action):
+    e = gym.make("SECR-Bend-v0")
+    e.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN or inf"):
+        e.step(action)
+
+
+@pytest.mark.parametrize("action", [np.zeros(2), np.zeros(4), np.zeros((3, 1)), 0.5])
+def test_wrong_action_shape_raises(action):
+    e = gym.make("SECR-Bend-v0")
+    e.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        e.step(action)
+
+
+def test_out_of_range_action_is_clipped():
+    e1, e2 = gym.make("CCECR-Bend-v0"), gym.make("CCECR-Bend-v0")
+    e1.reset(seed=0)
+    e2.reset(seed=0)
+    o1, *_ = e1.step(np.array([5.0, -3.0, 1.5]))
+    o2, *_ = e2.step(np.array([1.0, -1.0, 1.0]))
+    assert o1.tobytes() == o2.tobytes()
+
+
+def test_forced_divergence_is_detected_and_flagged():
+    e = gym.make("SECR-Bend-v0")
+    e.reset(seed=0)
+    u = e.unwrapped
+    u.data.qvel[:] = 1e12  # blows up the next step
+    obs, r, term, trunc, info = e.step(np.zeros(3))
+    assert trunc and not term
+    assert info["sim_unstable"] is True
+    assert np.all(np.isfinite(obs)) and e.observation_space.contains(obs)
+
+
+def test_invalid_robot_kwargs_raise():
+    with pytest.raises(ValueError, match="k="):
+        gym.make("SECR-Bend-v0", robot={"k": 2.0})
+    with pytest.raises(ValueError, match="unknown robot parameter"):
+        gym.make("SECR-Bend-v0", robot={"stiffness": 1.0})
+    with pytest.raises(ValueError, match="frame_skip"):
+        gym.make("SECR-Bend-v0", frame_skip=0)
+    with pytest.raises(ValueError, match="camera_name"):
+        gym.make("SECR-Bend-v0", camera_name="nope")
+    e = gym.make("SECR-Bend-v0", robot={"stiffness_law": "uniform"}, frame_skip=5)
+    assert e.unwrapped.params.stiffness_law == "uniform"
+    assert e.unwrapped.metadata["render_fps"] == 100
+
+
+def test_rgb_and_depth_frames():
+    e = gym.make("SECR-Bend-v0", render_mode="rgb_array", width=160, height=128)
+    e.reset(seed=0)
+    frame = e.render()
+    assert frame.shape == (128, 160, 3) and frame.dtype == np.uint8
+    assert frame.std() > 5  # not blank
+    d = gym.make("SECR-Bend-v0", render_mode="depth_array", width=64, height=48)
+    d.reset(seed=0)
+    depth = d.render()
+    assert depth.shape == (48, 64) and np.ptp(depth) > 0
+
+
+def test_human_render_without_display_raises(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    e = gym.make("SECR-Bend-v0", render_mode="human")
+    e.reset(seed=0)
+    with pytest.raises(RuntimeError, match="display"):
+        e.render()
+
+
+@pytest.mark.parametrize("mode", ["sync", "async"])
+def test_make_vec_steps(mode):
+    envs = gym.make_vec("CCECR-Contract-v0", num_envs=2, vectorization_mode=mode)
+    obs, _ = envs.reset(seed=0)
+    assert obs.shape[0] == 2
+    for _ in range(3):
+        obs, r, term, trunc, info = envs.step(envs.action_space.sample())
+    assert r.shape == (2,)
+    envs.close()
