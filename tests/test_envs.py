@@ -3,6 +3,7 @@
 import pickle
 import subprocess
 import sys
+import warnings
 
 import gymnasium as gym
 import numpy as np
@@ -208,3 +209,26 @@ def test_make_vec_steps(mode):
         obs, r, term, trunc, info = envs.step(envs.action_space.sample())
     assert r.shape == (2,)
     envs.close()
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_stable_baselines3_checker_passes(env_id):
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    e = gym.make(env_id).unwrapped
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sb3_check_env(e, warn=True, skip_render_check=True)
+
+
+def test_sb3_subproc_vec_env_steps_every_id():
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    for env_id in IDS:
+        # "secr_env:" makes gymnasium import the package in the fresh worker processes.
+        venv = SubprocVecEnv([lambda i=env_id: gym.make(f"secr_env:{i}") for _ in range(2)])
+        venv.reset()
+        for _ in range(3):
+            obs, r, done, info = venv.step(np.stack([venv.action_space.sample()] * 2))
+        assert obs.shape[0] == 2 and np.all(np.isfinite(r))
+        venv.close()

@@ -34,7 +34,7 @@ class BendEnv(RollingDiskEnv):
 
     ## Episode
     Reset: straight robot, servos at rest, a target drawn with the environment's generator from
-    48 settled poses under pseudo-random commands (bending in any plane, since unequal
+    32 settled poses under pseudo-random commands (bending in any plane, since unequal
     contraction tendons bend across the bending tendon's plane). Success (``info["is_success"]``):
     tip within 5 mm of the target. Never terminates; truncated by the time limit (200 steps =
     4 s) or on simulation divergence (``info["sim_unstable"]``).

@@ -15,8 +15,8 @@ import numpy as np
 from secr_env.model.params import RobotParams
 
 # Quasi-static poses for target sampling: enough for variety, cheap enough to build at start-up.
-_N_WORKSPACE_SAMPLES = 48
-_SETTLE_S = 1.5
+_N_WORKSPACE_SAMPLES = 32
+_SETTLE_S = 1.2
 
 
 @dataclass(frozen=True)
