@@ -1,0 +1,1 @@
+"""Analysis tools: backbone shape fitting and deviation metrics."""
