@@ -172,6 +172,8 @@ def test_invalid_robot_kwargs_raise():
         gym.make("SECR-Bend-v0", robot={"stiffness": 1.0})
     with pytest.raises(ValueError, match="frame_skip"):
         gym.make("SECR-Bend-v0", frame_skip=0)
+    with pytest.raises(ValueError, match="w_distance"):
+        gym.make("SECR-Bend-v0", w_distance=-1.0)
     with pytest.raises(ValueError, match="camera_name"):
         gym.make("SECR-Bend-v0", camera_name="nope")
     e = gym.make("SECR-Bend-v0", robot={"stiffness_law": "uniform"}, frame_skip=5)

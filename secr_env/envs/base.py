@@ -265,7 +265,14 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self.sim.unstable = state["unstable"]
 
     def _extra_kwargs(self) -> dict[str, Any]:
-        return {}
+        return {f"w_{k}": v for k, v in getattr(self, "_weights", {}).items()}
+
+    def _set_weights(self, **weights: float) -> None:
+        """Validate and store reward weights (``w_<term>`` keyword arguments)."""
+        self._weights = {k: float(v) for k, v in weights.items()}
+        for k, v in self._weights.items():
+            if not np.isfinite(v) or v < 0:
+                raise ValueError(f"invalid w_{k}={v!r}: allowed a finite number >= 0")
 
     def _task_state(self) -> Any:
         return None

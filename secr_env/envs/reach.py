@@ -60,9 +60,6 @@ class BendEnv(RollingDiskEnv):
         self.target = np.zeros(3)
         self._prev_action = np.full(3, -1.0)
 
-    def _extra_kwargs(self) -> dict[str, Any]:
-        return {f"w_{k}": v for k, v in self._weights.items()}
-
     def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.full(6, -1.0), np.full(6, 1.0)
 
@@ -146,9 +143,6 @@ class ContractEnv(RollingDiskEnv):
         super().__init__(variant=variant, **kwargs)
         self.target_length = self.params.length_m()
         self._prev_action = np.full(3, -1.0)
-
-    def _extra_kwargs(self) -> dict[str, Any]:
-        return {f"w_{k}": v for k, v in self._weights.items()}
 
     def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         L = self.params.length_m()
