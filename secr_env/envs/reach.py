@@ -48,14 +48,7 @@ class BendEnv(RollingDiskEnv):
         w_control: float = 0.01,
         **kwargs: Any,
     ) -> None:
-        self._weights = {
-            "distance": float(w_distance),
-            "success": float(w_success),
-            "control": float(w_control),
-        }
-        for k, v in self._weights.items():
-            if not np.isfinite(v) or v < 0:
-                raise ValueError(f"invalid w_{k}={v!r}: allowed a finite number >= 0")
+        self._set_weights(distance=w_distance, success=w_success, control=w_control)
         super().__init__(variant=variant, **kwargs)
         self.target = np.zeros(3)
         self._prev_action = np.full(3, -1.0)
@@ -131,15 +124,7 @@ class ContractEnv(RollingDiskEnv):
         w_control: float = 0.01,
         **kwargs: Any,
     ) -> None:
-        self._weights = {
-            "length": float(w_length),
-            "success": float(w_success),
-            "bend": float(w_bend),
-            "control": float(w_control),
-        }
-        for k, v in self._weights.items():
-            if not np.isfinite(v) or v < 0:
-                raise ValueError(f"invalid w_{k}={v!r}: allowed a finite number >= 0")
+        self._set_weights(length=w_length, success=w_success, bend=w_bend, control=w_control)
         super().__init__(variant=variant, **kwargs)
         self.target_length = self.params.length_m()
         self._prev_action = np.full(3, -1.0)
