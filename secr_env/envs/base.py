@@ -89,6 +89,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             dtype=np.float32,
         )
         self._last_action = np.full(3, -1.0)
+        self._prev_action = np.full(3, -1.0)
 
     # --- observation ---------------------------------------------------------------------
     def _robot_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -163,6 +164,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         super().reset(seed=seed)
         self.sim.reset()
         self._last_action = np.full(3, -1.0)
+        self._prev_action = np.full(3, -1.0)
         self._task_reset()
         mujoco.mj_forward(self.model, self.data)
         return self._get_obs(), self._info({}, False)
@@ -181,7 +183,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         a = np.clip(a, -1.0, 1.0)
         self.sim.step(self.sim.action_to_angle(a))
-        self._last_action = a
+        self._prev_action, self._last_action = self._last_action, a
         if self.sim.unstable:
             terms = {k: 0.0 for k in self._reward_term_names()}
             info = self._info(terms, False)
@@ -251,6 +253,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             "task": self._task_state(),
             "rng": self._np_random.bit_generator.state if self._np_random else None,
             "last_action": self._last_action.copy(),
+            "prev_action": self._prev_action.copy(),
             "unstable": self.sim.unstable,
         }
 
@@ -262,10 +265,16 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             self._np_random = np.random.Generator(np.random.PCG64())
             self._np_random.bit_generator.state = state["rng"]
         self._last_action = state["last_action"]
+        self._prev_action = state["prev_action"]
         self.sim.unstable = state["unstable"]
 
     def _extra_kwargs(self) -> dict[str, Any]:
         return {f"w_{k}": v for k, v in getattr(self, "_weights", {}).items()}
+
+    def _control_term(self) -> float:
+        """``-w_control * |a_t - a_{t-1}|^2`` for the action just applied."""
+        change = self._last_action - self._prev_action
+        return -self._weights["control"] * float(np.sum(change**2))
 
     def _set_weights(self, **weights: float) -> None:
         """Validate and store reward weights (``w_<term>`` keyword arguments)."""

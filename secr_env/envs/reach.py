@@ -51,7 +51,6 @@ class BendEnv(RollingDiskEnv):
         self._set_weights(distance=w_distance, success=w_success, control=w_control)
         super().__init__(variant=variant, **kwargs)
         self.target = np.zeros(3)
-        self._prev_action = np.full(3, -1.0)
 
     def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.full(6, -1.0), np.full(6, 1.0)
@@ -65,7 +64,6 @@ class BendEnv(RollingDiskEnv):
         # Targets are in the robot's frame of the workspace sample, which is the world frame
         # (same scene, same mount).
         self.target = ws.tip_pos[i].copy()
-        self._prev_action = np.full(3, -1.0)
 
     def _reward_term_names(self) -> tuple[str, ...]:
         return tuple(self._weights)
@@ -73,13 +71,11 @@ class BendEnv(RollingDiskEnv):
     def _task_step(self) -> tuple[dict[str, float], bool, bool]:
         err = float(np.linalg.norm(self.idx.tip_pos(self.data) - self.target))
         success = err < BEND_SUCCESS_M
-        a = self._last_action
         terms = {
             "distance": -self._weights["distance"] * err / 0.05,
             "success": self._weights["success"] * float(success),
-            "control": -self._weights["control"] * float(np.sum((a - self._prev_action) ** 2)),
+            "control": self._control_term(),
         }
-        self._prev_action = a.copy()
         return terms, success, False
 
     def _task_info(self) -> dict[str, Any]:
@@ -89,10 +85,10 @@ class BendEnv(RollingDiskEnv):
         }
 
     def _task_state(self) -> Any:
-        return (self.target.copy(), self._prev_action.copy())
+        return self.target.copy()
 
     def _set_task_state(self, state: Any) -> None:
-        self.target, self._prev_action = state[0].copy(), state[1].copy()
+        self.target = state.copy()
 
 
 class ContractEnv(RollingDiskEnv):
@@ -127,7 +123,6 @@ class ContractEnv(RollingDiskEnv):
         self._set_weights(length=w_length, success=w_success, bend=w_bend, control=w_control)
         super().__init__(variant=variant, **kwargs)
         self.target_length = self.params.length_m()
-        self._prev_action = np.full(3, -1.0)
 
     def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         L = self.params.length_m()
@@ -141,7 +136,6 @@ class ContractEnv(RollingDiskEnv):
         ws = reachable_workspace(self.params, "contract")
         i = int(self.np_random.integers(len(ws.length)))
         self.target_length = float(ws.length[i])
-        self._prev_action = np.full(3, -1.0)
 
     def _reward_term_names(self) -> tuple[str, ...]:
         return tuple(self._weights)
@@ -151,14 +145,12 @@ class ContractEnv(RollingDiskEnv):
         success = err < CONTRACT_SUCCESS_M
         base = self.data.site_xpos[self.idx.base_site]
         lateral = float(np.hypot(*(self.idx.tip_pos(self.data) - base)[:2]))
-        a = self._last_action
         terms = {
             "length": -self._weights["length"] * err / 0.005,
             "success": self._weights["success"] * float(success),
             "bend": -self._weights["bend"] * lateral / 0.05,
-            "control": -self._weights["control"] * float(np.sum((a - self._prev_action) ** 2)),
+            "control": self._control_term(),
         }
-        self._prev_action = a.copy()
         return terms, success, False
 
     def _task_info(self) -> dict[str, Any]:
@@ -168,7 +160,7 @@ class ContractEnv(RollingDiskEnv):
         }
 
     def _task_state(self) -> Any:
-        return (self.target_length, self._prev_action.copy())
+        return self.target_length
 
     def _set_task_state(self, state: Any) -> None:
-        self.target_length, self._prev_action = float(state[0]), state[1].copy()
+        self.target_length = float(state)
