@@ -132,7 +132,8 @@ def _analytic_3d(p, theta, plane_deg):
 def test_forward_kinematics_in_notch_plane_equals_analytic(variant, theta_deg, axes, make_sim):
     sim = make_sim(variant, rolling_axes=axes)
     theta = np.radians(theta_deg)
-    _set_planar_bend(sim, theta, 0.0)
+    sim.idx.set_rolling_angles(sim.data, np.full(sim.params.n_joints, theta))
+    mujoco.mj_forward(sim.model, sim.data)
     got = sim.idx.disk_centers(sim.data)
     # 1e-6 m: the bound; the construction is exact, so this only absorbs round-off.
     np.testing.assert_allclose(got, _analytic_3d(sim.params, theta, 0.0), atol=1e-6)

@@ -31,6 +31,7 @@ def summarize(p: RobotParams, model: mujoco.MjModel) -> dict[str, Any]:
     sp = servo_properties(p)
     hinge = mujoco.mjtJoint.mjJNT_HINGE
     slide = mujoco.mjtJoint.mjJNT_SLIDE
+    bodies = robot_body_ids(model)
     r = p.rolling_radii_m()
     outer = p.outer_radii_m()
     e = p.tendon_offsets_m()
@@ -51,7 +52,7 @@ def summarize(p: RobotParams, model: mujoco.MjModel) -> dict[str, Any]:
         "max_contraction_m": float(np.sum(jp.max_contraction_m[: p.contraction_end_disk()])),
         "contraction_end_disk": p.contraction_end_disk(),
         "counts": {
-            "bodies": int(len(robot_body_ids(model))),
+            "bodies": len(bodies),
             "hinge_joints": int(np.sum(model.jnt_type == hinge)),
             "slide_joints": int(np.sum(model.jnt_type == slide)),
             "dof": int(model.nv),
@@ -60,7 +61,7 @@ def summarize(p: RobotParams, model: mujoco.MjModel) -> dict[str, Any]:
             "actuators": int(model.nu),
             "sensors": int(model.nsensor),
         },
-        "total_mass_kg": float(sum(model.body_mass[b] for b in robot_body_ids(model))),
+        "total_mass_kg": float(sum(model.body_mass[b] for b in bodies)),
         "servo": {
             "range_rad": dict(zip(nm.ACTUATORS, sp.range_rad, strict=True)),
             "max_tendon_tension_n": sp.max_tension_n,
