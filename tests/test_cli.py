@@ -16,12 +16,25 @@ def test_model_command_writes_loadable_scene(tmp_path, capsys):
     assert "248.6 mm" in printed and "kg" in printed
     m = mujoco.MjModel.from_xml_path(str(out))
     assert m.nu == 3 and m.camera("side_view").id >= 0 and m.geom("floor").id >= 0
-    assert not list(tmp_path.glob(".*.tmp"))  # the atomic write left no temporary file
+    assert not list(tmp_path.glob(".*partial*"))  # the atomic write left no temporary file
 
 
 def test_model_command_json_and_overrides(tmp_path, capsys):
-    assert main(["model", "--variant", "ccecr", "--set", "n_disks=6", "--set",
-                 "stiffness_law=uniform", "--json"]) == 0
+    assert (
+        main(
+            [
+                "model",
+                "--variant",
+                "ccecr",
+                "--set",
+                "n_disks=6",
+                "--set",
+                "stiffness_law=uniform",
+                "--json",
+            ]
+        )
+        == 0
+    )
     s = json.loads(capsys.readouterr().out)
     assert s["n_disks"] == 6 and s["stiffness_law"] == "uniform"
     assert s["counts"]["hinge_joints"] == 4 * 5 and s["counts"]["slide_joints"] == 5
@@ -31,8 +44,12 @@ def test_model_command_json_and_overrides(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     ("items", "match"),
-    [(["k"], "NAME=VALUE"), (["q=1"], "unknown robot parameter"),
-     (["n_disks=ten"], "n_disks"), (["gravity=maybe"], "gravity")],
+    [
+        (["k"], "NAME=VALUE"),
+        (["q=1"], "unknown robot parameter"),
+        (["n_disks=ten"], "n_disks"),
+        (["gravity=maybe"], "gravity"),
+    ],
 )
 def test_bad_overrides_raise(items, match):
     with pytest.raises(ValueError, match=match):
@@ -41,8 +58,12 @@ def test_bad_overrides_raise(items, match):
 
 def test_bad_value_exits_with_clear_error(tmp_path):
     out = tmp_path / "x.xml"
-    r = subprocess.run([sys.executable, "-m", "secr_env.cli", "model", "--set", "k=1.5", "-o",
-                        str(out)], capture_output=True, text=True, cwd=tmp_path)
+    r = subprocess.run(
+        [sys.executable, "-m", "secr_env.cli", "model", "--set", "k=1.5", "-o", str(out)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert r.returncode == 2
     assert "k=1.5" in r.stderr and "allowed" in r.stderr
     assert not out.exists()

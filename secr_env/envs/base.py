@@ -48,6 +48,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         height: int = 480,
         camera_name: str = "side_view",
         scene_hook: SceneHook | None = None,
+        scene: str = "scene.xml",
     ) -> None:
         if robot is not None and not isinstance(robot, dict):
             raise ValueError(f"invalid robot={robot!r}: allowed a dict of RobotParams fields")
@@ -66,7 +67,9 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                 f"{self.metadata['render_modes']} or None"
             )
         self.params: RobotParams = preset(variant, **(robot or {}))
-        self.sim = Simulation(self.params, frame_skip=frame_skip, scene_hook=scene_hook)
+        self.sim = Simulation(
+            self.params, frame_skip=frame_skip, scene_hook=scene_hook, scene=scene
+        )
         self.model = self.sim.model
         self.data = self.sim.data
         self.idx = self.sim.idx

@@ -284,8 +284,13 @@ def add_robot(
             type=mujoco.mjtGeom.mjGEOM_CYLINDER,
             size=[outer[n], 0.8 * radii[n], 0.0],
             rgba=list(TPU_RGBA),
-            friction=[p.tpu_friction, 0.01, 0.001],
-            condim=4,
+            # condim 6: sliding, torsional and rolling friction over the contact patch.
+            friction=[
+                p.tpu_friction,
+                0.2 * p.contact_patch_ratio * outer[n],
+                p.contact_patch_ratio * outer[n],
+            ],
+            condim=6,
             mass=0.0,
         )
         disk.add_site(

@@ -103,6 +103,10 @@ class RobotParams:
     """Joint damping over stiffness (relaxation time of one joint), s; TPU is lossy."""
     tpu_friction: float = 0.8
     """Sliding friction coefficient of TPU on typical objects (dimensionless)."""
+    contact_patch_ratio: float = 0.5
+    """Rolling-friction length of a disk's contact as a fraction of its outer radius. A rigid
+    disk touches a surface at a point, the printed TPU link over a patch as wide as the tube;
+    the patch resists tipping of a held object (torque up to this length x normal force)."""
 
     # --- tendons and servos -------------------------------------------------------------
     bend_tendon_azimuth_rad: float = 0.0
@@ -295,6 +299,7 @@ def _validate(p: RobotParams) -> None:
     _check_real(p, "bridge_length_ratio", 0.0, 2.0)
     _check_real(p, "damping_time_s", 0.0, 10.0, lo_open=False, unit="s")
     _check_real(p, "tpu_friction", 0.0, 10.0)
+    _check_real(p, "contact_patch_ratio", 0.0, 2.0, lo_open=False)
     _check_real(p, "bend_tendon_azimuth_rad", -2 * math.pi, 2 * math.pi, lo_open=False, unit="rad")
     _check_choice(p, "contraction_end", ("half", "tip"))
     _check_real(p, "stall_torque_nm", 0.0, 1e4, unit="N.m")

@@ -26,18 +26,22 @@ class Simulation:
     Args:
         params: robot parameters.
         frame_skip: physics steps per control step (>= 1).
-        scene_hook: optional function that adds task elements (objects, supports) to the scene
-            spec before it is compiled.
+        scene_hook: optional function that edits the scene spec before it is compiled.
+        scene: hand-written scene file in ``xml_templates/`` the robot hangs in.
     """
 
     def __init__(
-        self, params: RobotParams, frame_skip: int = 10, scene_hook: SceneHook | None = None
+        self,
+        params: RobotParams,
+        frame_skip: int = 10,
+        scene_hook: SceneHook | None = None,
+        scene: str = "scene.xml",
     ) -> None:
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
             raise ValueError(f"invalid frame_skip={frame_skip!r}: allowed an integer >= 1")
         self.params = params
         self.frame_skip = frame_skip
-        spec = build_scene_spec(params)
+        spec = build_scene_spec(params, scene=scene)
         if scene_hook is not None:
             scene_hook(spec)
         self.spec = spec

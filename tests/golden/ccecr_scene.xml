@@ -36,7 +36,7 @@
         <site name="base" size="0.002" rgba="0.2 0.2 0.2 0.5"/>
         <body name="disk_00" pos="0 0 0.01">
           <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-          <geom name="disk_00_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+          <geom name="disk_00_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
           <site name="disk_00_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
           <site name="bend_hole_00" size="0.0005" pos="0.012 0 0" group="4"/>
           <site name="contract_a_hole_00" size="0.0005" pos="0 0.012 0" group="4"/>
@@ -50,7 +50,7 @@
               <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
               <joint name="roll_00_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
               <joint name="roll_00_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-              <geom name="disk_01_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+              <geom name="disk_01_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
               <site name="disk_01_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
               <site name="bend_hole_01" size="0.0005" pos="0.012 0 0" group="4"/>
               <site name="contract_a_hole_01" size="0.0005" pos="0 0.012 0" group="4"/>
@@ -64,7 +64,7 @@
                   <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                   <joint name="roll_01_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                   <joint name="roll_01_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                  <geom name="disk_02_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                  <geom name="disk_02_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                   <site name="disk_02_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                   <site name="bend_hole_02" size="0.0005" pos="0.012 0 0" group="4"/>
                   <site name="contract_a_hole_02" size="0.0005" pos="0 0.012 0" group="4"/>
@@ -78,7 +78,7 @@
                       <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                       <joint name="roll_02_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                       <joint name="roll_02_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                      <geom name="disk_03_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                      <geom name="disk_03_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                       <site name="disk_03_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                       <site name="bend_hole_03" size="0.0005" pos="0.012 0 0" group="4"/>
                       <site name="contract_a_hole_03" size="0.0005" pos="0 0.012 0" group="4"/>
@@ -92,7 +92,7 @@
                           <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                           <joint name="roll_03_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                           <joint name="roll_03_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                          <geom name="disk_04_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                          <geom name="disk_04_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                           <site name="disk_04_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                           <site name="bend_hole_04" size="0.0005" pos="0.012 0 0" group="4"/>
                           <site name="contract_a_hole_04" size="0.0005" pos="0 0.012 0" group="4"/>
@@ -106,7 +106,7 @@
                               <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                               <joint name="roll_04_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                               <joint name="roll_04_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                              <geom name="disk_05_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                              <geom name="disk_05_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                               <site name="disk_05_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                               <site name="bend_hole_05" size="0.0005" pos="0.012 0 0" group="4"/>
                               <body name="roll_05">
@@ -118,7 +118,7 @@
                                   <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                                   <joint name="roll_05_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                   <joint name="roll_05_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                  <geom name="disk_06_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                  <geom name="disk_06_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                   <site name="disk_06_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                   <site name="bend_hole_06" size="0.0005" pos="0.012 0 0" group="4"/>
                                   <body name="roll_06">
@@ -130,7 +130,7 @@
                                       <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                                       <joint name="roll_06_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                       <joint name="roll_06_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                      <geom name="disk_07_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                      <geom name="disk_07_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                       <site name="disk_07_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                       <site name="bend_hole_07" size="0.0005" pos="0.012 0 0" group="4"/>
                                       <body name="roll_07">
@@ -142,7 +142,7 @@
                                           <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                                           <joint name="roll_07_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                           <joint name="roll_07_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                          <geom name="disk_08_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                          <geom name="disk_08_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                           <site name="disk_08_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                           <site name="bend_hole_08" size="0.0005" pos="0.012 0 0" group="4"/>
                                           <body name="roll_08">
@@ -154,7 +154,7 @@
                                               <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
                                               <joint name="roll_08_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                               <joint name="roll_08_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                              <geom name="disk_09_shell" size="0.015 0.008" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                              <geom name="disk_09_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                               <site name="disk_09_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                               <site name="bend_hole_09" size="0.0005" pos="0.012 0 0" group="4"/>
                                               <site name="tip" size="0.003" pos="0 0 0.01" rgba="0.1 0.8 0.1 1"/>

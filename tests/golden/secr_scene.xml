@@ -36,7 +36,7 @@
         <site name="base" size="0.002" rgba="0.2 0.2 0.2 0.5"/>
         <body name="disk_00" pos="0 0 0.0215">
           <inertial pos="0 0 0" mass="0.0493476" diaginertia="1.42687e-05 1.42687e-05 1.333e-05"/>
-          <geom name="disk_00_shell" size="0.022 0.0172" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+          <geom name="disk_00_shell" size="0.022 0.0172" type="cylinder" condim="6" friction="0.8 0.0022 0.011" rgba="0.93 0.55 0.18 1" mass="0"/>
           <site name="disk_00_center" size="0.00215" group="3" rgba="0.1 0.1 0.1 1"/>
           <site name="bend_hole_00" size="0.0005" pos="0.0176 0 0" group="4"/>
           <site name="contract_a_hole_00" size="0.0005" pos="0 0.0176 0" group="4"/>
@@ -50,7 +50,7 @@
               <inertial pos="0 0 0" mass="0.0324956" diaginertia="7.1118e-06 7.1118e-06 6.64396e-06"/>
               <joint name="roll_00_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.108381" range="-0.419999 0.419999" armature="1e-05" damping="0.0216762" axis="0 1 0" limited="true"/>
               <joint name="roll_00_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.108381" range="-0.419999 0.419999" armature="1e-05" damping="0.0216762" axis="1 0 0" limited="true"/>
-              <geom name="disk_01_shell" size="0.01914 0.014964" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+              <geom name="disk_01_shell" size="0.01914 0.014964" type="cylinder" condim="6" friction="0.8 0.001914 0.00957" rgba="0.93 0.55 0.18 1" mass="0"/>
               <site name="disk_01_center" size="0.0018705" group="3" rgba="0.1 0.1 0.1 1"/>
               <site name="bend_hole_01" size="0.0005" pos="0.015312 0 0" group="4"/>
               <site name="contract_a_hole_01" size="0.0005" pos="0 0.015312 0" group="4"/>
@@ -64,7 +64,7 @@
                   <inertial pos="0 0 0" mass="0.0213984" diaginertia="3.54467e-06 3.54467e-06 3.31149e-06"/>
                   <joint name="roll_01_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0713691" range="-0.419999 0.419999" armature="1e-05" damping="0.0142738" axis="0 1 0" limited="true"/>
                   <joint name="roll_01_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0713691" range="-0.419999 0.419999" armature="1e-05" damping="0.0142738" axis="1 0 0" limited="true"/>
-                  <geom name="disk_02_shell" size="0.0166518 0.0130187" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                  <geom name="disk_02_shell" size="0.0166518 0.0130187" type="cylinder" condim="6" friction="0.8 0.00166518 0.0083259" rgba="0.93 0.55 0.18 1" mass="0"/>
                   <site name="disk_02_center" size="0.00162733" group="3" rgba="0.1 0.1 0.1 1"/>
                   <site name="bend_hole_02" size="0.0005" pos="0.0133214 0 0" group="4"/>
                   <site name="contract_a_hole_02" size="0.0005" pos="0 0.0133214 0" group="4"/>
@@ -78,7 +78,7 @@
                       <inertial pos="0 0 0" mass="0.0140909" diaginertia="1.76674e-06 1.76674e-06 1.65052e-06"/>
                       <joint name="roll_02_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0469968" range="-0.419999 0.419999" armature="1e-05" damping="0.00939935" axis="0 1 0" limited="true"/>
                       <joint name="roll_02_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0469968" range="-0.419999 0.419999" armature="1e-05" damping="0.00939935" axis="1 0 0" limited="true"/>
-                      <geom name="disk_03_shell" size="0.0144871 0.0113263" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                      <geom name="disk_03_shell" size="0.0144871 0.0113263" type="cylinder" condim="6" friction="0.8 0.00144871 0.00724353" rgba="0.93 0.55 0.18 1" mass="0"/>
                       <site name="disk_03_center" size="0.00141578" group="3" rgba="0.1 0.1 0.1 1"/>
                       <site name="bend_hole_03" size="0.0005" pos="0.0115897 0 0" group="4"/>
                       <site name="contract_a_hole_03" size="0.0005" pos="0 0.0115897 0" group="4"/>
@@ -92,7 +92,7 @@
                           <inertial pos="0 0 0" mass="0.00927892" diaginertia="8.80579e-07 8.80579e-07 8.22652e-07"/>
                           <joint name="roll_03_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0309475" range="-0.419999 0.419999" armature="1e-05" damping="0.0061895" axis="0 1 0" limited="true"/>
                           <joint name="roll_03_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0309475" range="-0.419999 0.419999" armature="1e-05" damping="0.0061895" axis="1 0 0" limited="true"/>
-                          <geom name="disk_04_shell" size="0.0126037 0.00985384" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                          <geom name="disk_04_shell" size="0.0126037 0.00985384" type="cylinder" condim="6" friction="0.8 0.00126037 0.00630187" rgba="0.93 0.55 0.18 1" mass="0"/>
                           <site name="disk_04_center" size="0.00123173" group="3" rgba="0.1 0.1 0.1 1"/>
                           <site name="bend_hole_04" size="0.0005" pos="0.010083 0 0" group="4"/>
                           <body name="roll_04">
@@ -104,7 +104,7 @@
                               <inertial pos="0 0 0" mass="0.00611019" diaginertia="4.38899e-07 4.38899e-07 4.10027e-07"/>
                               <joint name="roll_04_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.020379" range="-0.419999 0.419999" armature="1e-05" damping="0.00407581" axis="0 1 0" limited="true"/>
                               <joint name="roll_04_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.020379" range="-0.419999 0.419999" armature="1e-05" damping="0.00407581" axis="1 0 0" limited="true"/>
-                              <geom name="disk_05_shell" size="0.0109653 0.00857284" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                              <geom name="disk_05_shell" size="0.0109653 0.00857284" type="cylinder" condim="6" friction="0.8 0.00109653 0.00548263" rgba="0.93 0.55 0.18 1" mass="0"/>
                               <site name="disk_05_center" size="0.0010716" group="3" rgba="0.1 0.1 0.1 1"/>
                               <site name="bend_hole_05" size="0.0005" pos="0.00877221 0 0" group="4"/>
                               <body name="roll_05">
@@ -116,7 +116,7 @@
                                   <inertial pos="0 0 0" mass="0.00402358" diaginertia="2.18756e-07 2.18756e-07 2.04366e-07"/>
                                   <joint name="roll_05_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0134197" range="-0.419999 0.419999" armature="1e-05" damping="0.00268393" axis="0 1 0" limited="true"/>
                                   <joint name="roll_05_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0134197" range="-0.419999 0.419999" armature="1e-05" damping="0.00268393" axis="1 0 0" limited="true"/>
-                                  <geom name="disk_06_shell" size="0.00953978 0.00745837" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                  <geom name="disk_06_shell" size="0.00953978 0.00745837" type="cylinder" condim="6" friction="0.8 0.000953978 0.00476989" rgba="0.93 0.55 0.18 1" mass="0"/>
                                   <site name="disk_06_center" size="0.000932296" group="3" rgba="0.1 0.1 0.1 1"/>
                                   <site name="bend_hole_06" size="0.0005" pos="0.00763182 0 0" group="4"/>
                                   <body name="roll_06">
@@ -128,7 +128,7 @@
                                       <inertial pos="0 0 0" mass="0.00264954" diaginertia="1.09033e-07 1.09033e-07 1.0186e-07"/>
                                       <joint name="roll_06_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.00883688" range="-0.419999 0.419999" armature="1e-05" damping="0.00176738" axis="0 1 0" limited="true"/>
                                       <joint name="roll_06_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.00883688" range="-0.419999 0.419999" armature="1e-05" damping="0.00176738" axis="1 0 0" limited="true"/>
-                                      <geom name="disk_07_shell" size="0.00829961 0.00648878" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                      <geom name="disk_07_shell" size="0.00829961 0.00648878" type="cylinder" condim="6" friction="0.8 0.000829961 0.0041498" rgba="0.93 0.55 0.18 1" mass="0"/>
                                       <site name="disk_07_center" size="0.000811098" group="3" rgba="0.1 0.1 0.1 1"/>
                                       <site name="bend_hole_07" size="0.0005" pos="0.00663968 0 0" group="4"/>
                                       <body name="roll_07">
@@ -140,7 +140,7 @@
                                           <inertial pos="0 0 0" mass="0.00174473" diaginertia="5.43442e-08 5.43442e-08 5.07693e-08"/>
                                           <joint name="roll_07_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.00581911" range="-0.419999 0.419999" armature="1e-05" damping="0.00116382" axis="0 1 0" limited="true"/>
                                           <joint name="roll_07_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.00581911" range="-0.419999 0.419999" armature="1e-05" damping="0.00116382" axis="1 0 0" limited="true"/>
-                                          <geom name="disk_08_shell" size="0.00722066 0.00564524" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                          <geom name="disk_08_shell" size="0.00722066 0.00564524" type="cylinder" condim="6" friction="0.8 0.000722066 0.00361033" rgba="0.93 0.55 0.18 1" mass="0"/>
                                           <site name="disk_08_center" size="0.000705655" group="3" rgba="0.1 0.1 0.1 1"/>
                                           <site name="bend_hole_08" size="0.0005" pos="0.00577653 0 0" group="4"/>
                                           <body name="roll_08">
@@ -152,7 +152,7 @@
                                               <inertial pos="0 0 0" mass="0.00114891" diaginertia="2.70863e-08 2.70863e-08 2.53045e-08"/>
                                               <joint name="roll_08_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0038319" range="-0.419999 0.419999" armature="1e-05" damping="0.000766381" axis="0 1 0" limited="true"/>
                                               <joint name="roll_08_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.0038319" range="-0.419999 0.419999" armature="1e-05" damping="0.000766381" axis="1 0 0" limited="true"/>
-                                              <geom name="disk_09_shell" size="0.00628197 0.00491136" type="cylinder" condim="4" friction="0.8 0.01 0.001" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                              <geom name="disk_09_shell" size="0.00628197 0.00491136" type="cylinder" condim="6" friction="0.8 0.000628197 0.00314099" rgba="0.93 0.55 0.18 1" mass="0"/>
                                               <site name="disk_09_center" size="0.00061392" group="3" rgba="0.1 0.1 0.1 1"/>
                                               <site name="bend_hole_09" size="0.0005" pos="0.00502558 0 0" group="4"/>
                                               <site name="tip" size="0.003" pos="0 0 0.0061392" rgba="0.1 0.8 0.1 1"/>
