@@ -77,6 +77,25 @@ def _cmd_model(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from secr_env.demo import run_demo
+
+    metrics = run_demo(
+        args.demo,
+        args.variant,
+        obj=args.object,
+        seed=args.seed,
+        video=args.video,
+        json_path=args.json,
+        width=args.width,
+        height=args.height,
+        camera=args.camera,
+        progress=not args.no_progress,
+    )
+    print(json.dumps(metrics, indent=2))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="secr-env", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -93,6 +112,26 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("-o", "--output", help="MJCF file to write (atomically)")
     m.add_argument("--json", action="store_true", help="print the summary as JSON")
     m.set_defaults(func=_cmd_model)
+
+    from secr_env.demo import DEMOS
+    from secr_env.tasks.grasp import OBJECTS
+
+    d = sub.add_parser("demo", help="run a scripted episode, write a video and print metrics")
+    d.add_argument("demo", choices=DEMOS)
+    d.add_argument("--variant", choices=["secr", "ccecr"], default="secr")
+    d.add_argument("--object", choices=OBJECTS, default="cylinder", help="grasp demo object")
+    d.add_argument("--seed", type=int, default=0)
+    d.add_argument("--video", help="MP4 file to write (needs MUJOCO_GL=egl headless)")
+    d.add_argument("--json", help="file to write the metrics to")
+    d.add_argument("--width", type=int, default=480)
+    d.add_argument("--height", type=int, default=480)
+    d.add_argument("--camera", default="side_view")
+    d.add_argument("--no-progress", action="store_true", help="no progress bar")
+    d.set_defaults(func=_cmd_demo)
+
+    from secr_env.analysis.validate import add_validate_parser
+
+    add_validate_parser(sub)
     return parser
 
 

@@ -23,7 +23,8 @@ def env(request):
 
 
 def test_all_ids_registered():
-    assert set(IDS) == {"SECR-Bend-v0", "SECR-Contract-v0", "CCECR-Bend-v0", "CCECR-Contract-v0"}
+    tasks = ("Bend", "Contract", "Grasp")
+    assert set(IDS) == {f"{robot}-{task}-v0" for robot in ("SECR", "CCECR") for task in tasks}
     for i in IDS:
         assert gym.spec(i).max_episode_steps > 0
 
@@ -44,13 +45,18 @@ def test_spaces_and_observation(env):
     assert np.all(np.isfinite(env.observation_space.high))
     rng = np.random.default_rng(0)
     history = [obs]
-    for episode in range(3):  # targets change between episodes only
+    # Targets change between episodes only; the grasp's contact and phase entries need a
+    # whole episode (the support is released after 3 s).
+    steps = env.spec.max_episode_steps if "Grasp" in env.spec.id else 25
+    for episode in range(3):
         obs, _ = env.reset(seed=10 + episode)
-        for _ in range(25):
+        for _ in range(steps):
             obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 3).astype(np.float32))
             assert env.observation_space.contains(obs)
             assert isinstance(r, float) and isinstance(term, bool) and isinstance(trunc, bool)
             history.append(obs)
+            if term or trunc:
+                break
     h = np.array(history)
     constant = np.flatnonzero(np.ptp(h, axis=0) == 0)
     assert constant.size == 0, f"constant observation element(s) {constant}"

@@ -8,6 +8,7 @@ import gymnasium
 ENV_SPECS = {
     "Bend": ("secr_env.envs.reach:BendEnv", 200),
     "Contract": ("secr_env.envs.reach:ContractEnv", 150),
+    "Grasp": ("secr_env.envs.grasp:GraspEnv", 250),
 }
 VARIANTS = {"SECR": "secr", "CCECR": "ccecr"}
 

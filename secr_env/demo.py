@@ -1,0 +1,176 @@
+"""Scripted demonstration episodes: run a policy, record a video, report metrics."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from secr_env._io import atomic_path, write_text_atomic
+from secr_env.policies.scripted import (
+    ContractBendPolicy,
+    CurlPolicy,
+    GraspPolicy,
+    ScriptedPolicy,
+    UncurlPolicy,
+)
+
+DEMOS = ("curl", "uncurl", "contract-bend", "grasp")
+# (environment task, episode steps at 50 Hz)
+_DEMO_ENV = {
+    "curl": ("Bend", 150),
+    "uncurl": ("Bend", 200),
+    "contract-bend": ("Contract", 200),
+    "grasp": ("Grasp", 250),
+}
+_PREFIX = {"secr": "SECR", "ccecr": "CCECR"}
+
+
+def make_demo(
+    demo: str,
+    variant: str,
+    obj: str = "cylinder",
+    render: bool = False,
+    width: int = 480,
+    height: int = 480,
+    camera: str = "side_view",
+) -> tuple[gym.Env, ScriptedPolicy, int]:
+    """Environment, policy and episode length (steps) of a demo."""
+    if demo not in DEMOS:
+        raise ValueError(f"invalid demo={demo!r}: allowed {list(DEMOS)}")
+    if variant not in _PREFIX:
+        raise ValueError(f"invalid variant={variant!r}: allowed {sorted(_PREFIX)}")
+    task, steps = _DEMO_ENV[demo]
+    kwargs: dict[str, Any] = {"max_episode_steps": steps}
+    if render:
+        kwargs.update(render_mode="rgb_array", width=width, height=height, camera_name=camera)
+    if demo == "grasp":
+        kwargs["object"] = obj
+        policy: ScriptedPolicy = GraspPolicy.for_object(obj, variant)
+    elif demo == "curl":
+        policy = CurlPolicy()
+    elif demo == "uncurl":
+        policy = UncurlPolicy()
+    else:
+        policy = ContractBendPolicy()
+    env = gym.make(f"{_PREFIX[variant]}-{task}-v0", **kwargs)
+    return env, policy, steps
+
+
+def _success(demo: str, env: gym.Env, info: dict[str, Any], total_bend_deg: float) -> bool:
+    p = env.unwrapped.params
+    if demo == "grasp":
+        return bool(info["is_success"])
+    if demo == "curl":
+        return total_bend_deg >= (360.0 if p.k < 1.0 else 180.0)
+    if demo == "uncurl":
+        return total_bend_deg < 10.0
+    shortening = p.length_m() - info["length"]
+    return (
+        shortening > 0.5 * float(np.sum(p.max_contraction_m()[: p.contraction_end_disk()]))
+        and total_bend_deg > 90.0
+    )
+
+
+def run_demo(
+    demo: str,
+    variant: str = "secr",
+    obj: str = "cylinder",
+    seed: int = 0,
+    video: str | Path | None = None,
+    json_path: str | Path | None = None,
+    width: int = 480,
+    height: int = 480,
+    camera: str = "side_view",
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Run one scripted episode; optionally write an MP4 and a JSON of the metrics.
+
+    Returns the metrics: success, final length (m), tip position (m), robot-object contacts,
+    total bend (deg), simulated and wall time (s), steps and frames written.
+    """
+    env, policy, steps = make_demo(
+        demo, variant, obj, render=video is not None, width=width, height=height, camera=camera
+    )
+    u = env.unwrapped
+    t0 = time.perf_counter()
+    env.reset(seed=seed)
+    frames = 0
+    info: dict[str, Any] = {}
+    with contextlib.ExitStack() as stack:
+        writer = (
+            stack.enter_context(_video_writer(video, u.metadata["render_fps"])) if video else None
+        )
+        bar = stack.enter_context(_progress(steps, f"{demo} ({variant})", enabled=progress))
+        for _ in range(steps):
+            _, _, terminated, truncated, info = env.step(policy.act(u.data.time))
+            if writer is not None:
+                writer.append_data(env.render())
+                frames += 1
+            bar.update(1)
+            if terminated or truncated:
+                break
+    total_bend = float(np.degrees(np.abs(u.idx.rolling_angles(u.data).sum(axis=0)).max()))
+    metrics = {
+        "demo": demo,
+        "variant": variant,
+        "object": obj if demo == "grasp" else None,
+        "seed": seed,
+        "success": _success(demo, env, info, total_bend),
+        "final_length_m": float(info["length"]),
+        "tip_pos_m": [float(x) for x in info["tip_pos"]],
+        "total_bend_deg": total_bend,
+        "contacts": int(info.get("contacts", u.data.ncon)),
+        "sim_time_s": float(u.data.time),
+        "steps": int(round(u.data.time / u.sim.control_dt)),
+        "sim_unstable": bool(info["sim_unstable"]),
+        "wall_time_s": time.perf_counter() - t0,
+        "video": str(video) if video else None,
+        "frames": frames,
+    }
+    env.close()
+    if json_path:
+        write_text_atomic(json_path, json.dumps(metrics, indent=2) + "\n")
+    return metrics
+
+
+@contextlib.contextmanager
+def _video_writer(path: str | Path, fps: int) -> Iterator[Any]:
+    """imageio MP4 writer onto a temporary file, renamed over ``path`` on success."""
+    try:
+        import imageio.v2 as imageio
+    except ImportError as exc:  # pragma: no cover - depends on the install
+        raise ImportError("video output needs imageio: pip install 'secr-env[video]'") from exc
+    with atomic_path(path) as tmp:
+        writer = imageio.get_writer(
+            str(tmp), format="FFMPEG", fps=fps, codec="libx264", macro_block_size=16
+        )
+        try:
+            yield writer
+        finally:
+            writer.close()
+
+
+@contextlib.contextmanager
+def _progress(total: int, desc: str, enabled: bool) -> Iterator[Any]:
+    """A tqdm progress bar (a silent stand-in when disabled or tqdm is missing)."""
+    if enabled:
+        try:
+            from tqdm import tqdm
+        except ImportError:  # pragma: no cover
+            tqdm = None
+        if tqdm is not None:
+            with tqdm(total=total, desc=desc, unit="step", leave=False) as bar:
+                yield bar
+            return
+
+    class _Null:
+        def update(self, n: int) -> None: ...
+
+    yield _Null()

@@ -1,0 +1,136 @@
+"""Grasp task: the four objects of the paper's Fig. 8(c), their randomisation and the support.
+
+Objects (``xml_templates/grasp_scene.xml``; long axis along world y, across the bending plane):
+
+=========  ==========================  ========  ==================================
+object     size                        mass      what it stands for
+=========  ==========================  ========  ==================================
+box        100 x 60 x 50 mm            40 g      light cardboard box
+mouse      110 x 62 x 38 mm (mesh)     80 g      computer mouse
+duster     120 x 50 x 35 mm            60 g      whiteboard duster (felt on wood)
+cylinder   radius 30 mm, 100 mm long   60 g      can-like cylinder
+=========  ==========================  ========  ==================================
+
+Randomisation (``randomize=True``): mass x U(0.8, 1.2); size x U(0.9, 1.1) for the box, duster
+and cylinder (the mouse mesh keeps its size); position +- 3 mm in x, y and z
+about the object's nominal pose in the robot's curl.
+
+The support is a clamp (a weld between the object and the mocap body ``support``) that holds the
+object at its start pose during the grasp phase and is removed at release; its posts are drawn
+but do not collide, so the arm can wrap freely.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+OBJECTS = ("box", "mouse", "duster", "cylinder")
+MASS_RANGE = (0.8, 1.2)
+SIZE_RANGE = (0.9, 1.1)
+POS_NOISE_M = np.array([0.003, 0.003, 0.003])
+_PARK_Z_M = -1.0  # where the support goes when it is taken away
+
+
+@dataclass(frozen=True)
+class ObjectHandles:
+    """Ids of one object in a compiled grasp scene."""
+
+    name: str
+    body: int
+    geom: int
+    qpos: int
+    qvel: int
+    weld: int
+    base_size: np.ndarray
+    base_mass: float
+    base_inertia: np.ndarray
+    park_pos: np.ndarray
+    quat: np.ndarray
+
+    @classmethod
+    def find(cls, model: mujoco.MjModel, name: str) -> ObjectHandles:
+        body = model.body(f"object_{name}").id
+        geom = model.geom(f"object_{name}_geom").id
+        joint = model.joint(f"object_{name}_free").id
+        return cls(
+            name=name,
+            body=body,
+            geom=geom,
+            qpos=int(model.jnt_qposadr[joint]),
+            qvel=int(model.jnt_dofadr[joint]),
+            weld=model.equality(f"support_hold_{name}").id,
+            base_size=model.geom_size[geom].copy(),
+            base_mass=float(model.body_mass[body]),
+            base_inertia=model.body_inertia[body].copy(),
+            park_pos=model.body_pos[body].copy(),
+            quat=model.body_quat[body].copy(),
+        )
+
+
+def _primitive_inertia(kind: int, size: np.ndarray, mass: float) -> np.ndarray:
+    if kind == mujoco.mjtGeom.mjGEOM_BOX:
+        a, b, c = 2.0 * size
+        return mass / 12.0 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])
+    if kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
+        r, h = size[0], 2.0 * size[1]
+        side = mass * (3.0 * r * r + h * h) / 12.0
+        return np.array([side, side, 0.5 * mass * r * r])
+    raise ValueError(f"no inertia formula for geom type {kind}")
+
+
+def configure_objects(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    objects: dict[str, ObjectHandles],
+    active: str,
+    pos: np.ndarray,
+    size_scale: float,
+    mass_scale: float,
+) -> None:
+    """Activate one object at ``pos`` (m, world) held by the support; park the others.
+
+    Parked objects float in place (gravity compensation) without contacts, so switching objects
+    needs no recompilation. Size changes update the collision bounds and inertia too.
+    """
+    for name, h in objects.items():
+        on = name == active
+        model.geom_contype[h.geom] = model.geom_conaffinity[h.geom] = int(on)
+        model.body_gravcomp[h.body] = 0.0 if on else 1.0
+        data.eq_active[h.weld] = int(on)
+        adr = h.qpos
+        data.qpos[adr : adr + 3] = pos if on else h.park_pos
+        data.qpos[adr + 3 : adr + 7] = h.quat
+        data.qvel[h.qvel : h.qvel + 6] = 0.0
+    h = objects[active]
+    kind = int(model.geom_type[h.geom])
+    mass = h.base_mass * mass_scale
+    if kind == mujoco.mjtGeom.mjGEOM_MESH:
+        # A mesh cannot be rescaled at run time: mass only, inertia scaled with it.
+        model.body_mass[h.body] = mass
+        model.body_inertia[h.body] = h.base_inertia * mass_scale
+    else:
+        size = h.base_size * size_scale
+        model.geom_size[h.geom] = size
+        n = 2 if kind == mujoco.mjtGeom.mjGEOM_CYLINDER else 3
+        half = np.array([size[0], size[0], size[1]]) if n == 2 else size[:3]
+        model.geom_aabb[h.geom, 3:] = half
+        model.geom_rbound[h.geom] = float(np.linalg.norm(half))
+        model.body_mass[h.body] = mass
+        model.body_inertia[h.body] = _primitive_inertia(kind, size, mass)
+    data.mocap_pos[0] = pos
+    data.mocap_quat[0] = h.quat
+
+
+def release_support(data: mujoco.MjData, objects: dict[str, ObjectHandles]) -> None:
+    """Take the support away: open every clamp and move the posts out of the scene."""
+    for h in objects.values():
+        data.eq_active[h.weld] = 0
+    data.mocap_pos[0] = [0.0, 0.0, _PARK_Z_M]
+
+
+def object_half_extents(model: mujoco.MjModel, h: ObjectHandles) -> np.ndarray:
+    """Half extents of the object's bounding box in its body frame, m, shape (3,)."""
+    return model.geom_aabb[h.geom, 3:].copy()

@@ -1,0 +1,119 @@
+"""Grasp environment and scripted policies."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import secr_env  # noqa: F401
+from secr_env.policies import ContractBendPolicy, CurlPolicy, GraspPolicy, UncurlPolicy
+from secr_env.tasks.grasp import MASS_RANGE, OBJECTS
+
+
+def _episode(env, policy):
+    done, info = False, {}
+    while not done:
+        _, _, term, trunc, info = env.step(policy.act(env.unwrapped.data.time))
+        done = term or trunc
+    return info
+
+
+@pytest.mark.parametrize("obj", OBJECTS)
+def test_scripted_grasp_holds_every_object(obj):
+    # Seeds 0 and 2 are held for every object in the 10-seed evaluation (README table).
+    env = gym.make("SECR-Grasp-v0", object=obj)
+    for seed in (0, 2):
+        env.reset(seed=seed)
+        info = _episode(env, GraspPolicy.for_object(obj))
+        assert info["is_success"], (obj, seed, info["object_drop"])
+        assert info["released"] and info["object_drop"] < 0.03
+        assert info["time"] == pytest.approx(5.0)
+
+
+def test_without_grasp_the_object_falls():
+    env = gym.make("SECR-Grasp-v0", object="cylinder")
+    env.reset(seed=0)
+    done, info, t_end = False, {}, 0.0
+    rest = np.full(3, -1.0, np.float32)
+    while not done:
+        _, _, term, trunc, info = env.step(rest)
+        done = term or trunc
+        t_end = info["time"]
+    assert term and not info["is_success"]
+    assert 3.0 < t_end < 5.0  # lost soon after the support is taken away (at 3 s)
+
+
+def test_random_object_and_randomisation_ranges():
+    env = gym.make("SECR-Grasp-v0")
+    u = env.unwrapped
+    seen, masses = set(), []
+    for seed in range(12):
+        _, info = env.reset(seed=seed)
+        seen.add(info["object"])
+        h = u.objects[info["object"]]
+        masses.append(u.model.body_mass[h.body] / h.base_mass)
+        # Only the active object collides; the support holds it at the start.
+        for name, other in u.objects.items():
+            assert u.model.geom_contype[other.geom] == int(name == info["object"])
+        assert u.data.eq_active[h.weld] == 1
+    assert seen == set(OBJECTS)
+    assert MASS_RANGE[0] <= min(masses) and max(masses) <= MASS_RANGE[1]
+    assert np.ptp(masses) > 0.1
+
+
+def test_invalid_grasp_arguments_raise():
+    with pytest.raises(ValueError, match="object"):
+        gym.make("SECR-Grasp-v0", object="banana")
+    with pytest.raises(ValueError, match="grasp_time_s"):
+        gym.make("SECR-Grasp-v0", grasp_time_s=0.0)
+    with pytest.raises(ValueError, match="variant"):
+        GraspPolicy.for_object("box", "octopus")
+
+
+def test_grasp_pickle_round_trip_after_release():
+    import pickle
+
+    e = gym.make("SECR-Grasp-v0", object="duster").unwrapped
+    e.reset(seed=4)
+    pol = GraspPolicy.for_object("duster")
+    for _ in range(160):  # past the release at 3 s
+        e.step(pol.act(e.data.time))
+    assert e.released
+    clone = pickle.loads(pickle.dumps(e))
+    for _ in range(20):
+        a = pol.act(e.data.time)
+        o1, r1, *_ = e.step(a)
+        o2, r2, *_ = clone.step(a)
+        assert o1.tobytes() == o2.tobytes() and r1 == r2
+
+
+@pytest.mark.parametrize("variant", ["SECR", "CCECR"])
+def test_curl_uncurl_and_contract_bend_policies(variant):
+    min_curl = 360.0 if variant == "SECR" else 180.0
+    env = gym.make(f"{variant}-Bend-v0", max_episode_steps=150)
+    env.reset(seed=0)
+    _episode(env, CurlPolicy())
+    u = env.unwrapped
+    assert np.degrees(u.idx.rolling_angles(u.data)[:, -1].sum()) >= min_curl
+    # Material law: the tip closes before the base.
+    env.reset(seed=0)
+    theta_mid = None
+    for _ in range(40):  # 0.8 s into a 2 s ramp
+        env.step(CurlPolicy().act(u.data.time))
+    theta_mid = u.idx.rolling_angles(u.data)[:, -1]
+    assert theta_mid[-1] > 2 * theta_mid[0]
+
+    env = gym.make(f"{variant}-Bend-v0", max_episode_steps=200)
+    env.reset(seed=0)
+    _episode(env, UncurlPolicy())
+    u = env.unwrapped
+    assert np.degrees(np.abs(u.idx.rolling_angles(u.data)).sum()) < 10.0
+
+    env = gym.make(f"{variant}-Contract-v0", max_episode_steps=200)
+    env.reset(seed=0)
+    info = _episode(env, ContractBendPolicy())
+    u = env.unwrapped
+    p = u.params
+    assert p.length_m() - info["length"] > 0.5 * sum(
+        p.max_contraction_m()[: p.contraction_end_disk()]
+    )
+    assert np.degrees(u.idx.rolling_angles(u.data)[:, -1].sum()) > 90.0
