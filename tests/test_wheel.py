@@ -14,8 +14,11 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.slow
 def test_wheel_installs_and_generates_both_robots(tmp_path):
     dist = tmp_path / "dist"
-    subprocess.run([sys.executable, "-m", "build", "--wheel", "--outdir", str(dist), str(ROOT)],
-                   check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "build", "--wheel", "--outdir", str(dist), str(ROOT)],
+        check=True,
+        capture_output=True,
+    )
     (wheel,) = dist.glob("secr_env-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
     assert "secr_env/xml_templates/scene.xml" in names
@@ -24,8 +27,9 @@ def test_wheel_installs_and_generates_both_robots(tmp_path):
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)
     py = env_dir / "bin" / "python"
-    subprocess.run([str(py), "-m", "pip", "install", "--quiet", str(wheel)], check=True,
-                   capture_output=True)
+    subprocess.run(
+        [str(py), "-m", "pip", "install", "--quiet", str(wheel)], check=True, capture_output=True
+    )
     script = (
         "import secr_env.model as m, mujoco, pathlib\n"
         "import secr_env.model.generator as g\n"
@@ -34,13 +38,21 @@ def test_wheel_installs_and_generates_both_robots(tmp_path):
         "    model = m.build_model(m.preset(v))\n"
         "    d = mujoco.MjData(model); mujoco.mj_step(model, d)\n"
         "    print(v, model.nu)\n"
+        # The grasp scene includes scene.xml and loads the mouse mesh from assets/.
+        "import gymnasium as gym, secr_env\n"
+        "env = gym.make('SECR-Grasp-v0', object='mouse'); env.reset(seed=0)\n"
+        "print(len(secr_env.env_ids()))\n"
     )
     r = subprocess.run([str(py), "-c", script], capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.split() == ["secr", "3", "ccecr", "3"]
+    assert r.stdout.split() == ["secr", "3", "ccecr", "3", "6"]
     out = tmp_path / "scene.xml"
     cli = env_dir / "bin" / "secr-env"
-    r = subprocess.run([str(cli), "model", "--variant", "ccecr", "-o", str(out)],
-                       capture_output=True, text=True, cwd=tmp_path)
+    r = subprocess.run(
+        [str(cli), "model", "--variant", "ccecr", "-o", str(out)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert r.returncode == 0, r.stderr
     assert out.read_text().startswith("<mujoco")
