@@ -284,12 +284,17 @@ def test_random_full_range_commands_are_stable(variant, make_sim):
     sim = make_sim(variant, scene=True)
     rng = np.random.default_rng(0)
     lo, hi = sim.model.actuator_ctrlrange.T
+    worst = 0.0
     for _ in range(50):  # a new command every 0.1 s for 5 s
         sim.data.ctrl[:] = rng.uniform(lo, hi)
         sim.step(0.1)
         assert sim.warnings() == 0
+        worst = max(worst, sim.idx.rolling_violation(sim.data))
     assert np.all(np.isfinite(sim.data.qpos)) and np.all(np.isfinite(sim.data.qvel))
-    assert sim.idx.rolling_violation(sim.data) < 0.01
+    # Pure rolling holds through violent commands: the worst sampled violation was 0.024 /
+    # 0.061 / 0.047 rad (secr / ccecr / ccecr_full); with near-hard notch limits it reached
+    # 0.14-0.18 rad, which this bound rejects.
+    assert worst < 0.08
 
 
 def test_servo_force_is_pull_only_and_capped(make_sim):
@@ -309,3 +314,18 @@ def test_robot_file_compiles_alone():
     spec = build_robot_spec(preset("secr"))
     m = spec.compile()
     assert m.nkey == 1 and m.key(nm.KEY_HOME).id == 0
+
+
+@pytest.mark.parametrize(
+    ("variant", "law"), [("secr", "uniform"), ("ccecr", "uniform"), ("secr", "material")]
+)
+def test_closed_notches_reach_a_quasi_static_state(variant, law, make_sim):
+    # With every notch closed the limits must not chatter against the stiff servo (they did,
+    # by 2.7 mm, with near-hard limit impedance): the tip comes to rest.
+    sim = make_sim(variant, stiffness_law=law, gravity=False)
+    _settle_with_bend(sim, 1.0, seconds=6.0)
+    tips = []
+    for _ in range(500):
+        mujoco.mj_step(sim.model, sim.data)
+        tips.append(sim.idx.tip_pos(sim.data))
+    assert np.ptp(np.array(tips), axis=0).max() < 1e-5

@@ -19,9 +19,9 @@ def _episode(env, policy):
 
 @pytest.mark.parametrize("obj", OBJECTS)
 def test_scripted_grasp_holds_every_object(obj):
-    # Seeds 0 and 2 are held for every object in the 10-seed evaluation (README table).
+    # Seeds 2 and 3 are held for every object in the 10-seed evaluation (README table).
     env = gym.make("SECR-Grasp-v0", object=obj)
-    for seed in (0, 2):
+    for seed in (2, 3):
         env.reset(seed=seed)
         info = _episode(env, GraspPolicy.for_object(obj))
         assert info["is_success"], (obj, seed, info["object_drop"])

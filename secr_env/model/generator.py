@@ -50,8 +50,15 @@ _SLIDE_ARMATURE_FRACTION = 0.05
 _SLIDE_ARMATURE_MIN_KG = 1e-3
 # Pure rolling must hold tightly: the equality is what makes the spiral exact.
 _ROLLING_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
-# Notch closure and the contraction hard stop are contacts of stiff plastic.
-_LIMIT_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
+# Notch closure (rolling limit). A nearly hard limit (impedance 0.99-0.999, time constant
+# 2 dt) chattered against the stiff servo once the notches closed: 2.7 mm of endless tip
+# oscillation at full command, no quasi-static state. Impedance 0.95-0.99 with a 5 dt time
+# constant settles completely (0.000 mm) and overshoots the notch by < 1 deg.
+_LIMIT_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+_LIMIT_TIMECONST_STEPS = 5.0
+# The contraction hard stop stays nearly hard: with the notch-limit softness the two
+# contraction tendons overran the SECR's small tip stops by 3x their travel.
+_STOP_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
 
 TPU_RGBA = (0.93, 0.55, 0.18, 1.0)
 TENDON_RGBA = {
@@ -213,6 +220,7 @@ def add_robot(
     axes = ("x", "y") if p.rolling_axes == "two" else ("y",)
     axis_vec = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0)}
     solref = (2.0 * p.timestep_s, 1.0)
+    limit_solref = (_LIMIT_TIMECONST_STEPS * p.timestep_s, 1.0)
 
     base = parent.add_body(name=nm.ROBOT_BASE, pos=list(pos), quat=list(quat))
     base.add_site(name=nm.BASE_SITE, size=[0.002, 0, 0], rgba=[0.2, 0.2, 0.2, 0.5])
@@ -243,7 +251,7 @@ def add_robot(
                     p.damping_time_s * ka,
                     lim_a,
                     arm,
-                    solref,
+                    limit_solref,
                 )
             slide = roll.add_joint(
                 name=nm.contraction_slide(j), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0]
@@ -254,7 +262,7 @@ def add_robot(
             slide.limited = mujoco.mjtLimited.mjLIMITED_TRUE
             slide.range = [-jp.max_contraction_m[j], 0.0]
             slide.solref_limit = list(solref)
-            slide.solimp_limit = list(_LIMIT_SOLIMP)
+            slide.solimp_limit = list(_STOP_SOLIMP)
             disk = roll.add_body(name=nm.disk(n), pos=[0.0, 0.0, dist[j]])
             for ax in reversed(axes):
                 kb = k_theta * (1.0 + rho) / rho
@@ -266,7 +274,7 @@ def add_robot(
                     p.damping_time_s * kb,
                     rho * lim_a,
                     arm,
-                    solref,
+                    limit_solref,
                 )
                 eq = spec.add_equality(name=nm.rolling_equality(j, ax))
                 eq.type = mujoco.mjtEq.mjEQ_JOINT

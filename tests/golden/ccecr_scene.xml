@@ -43,13 +43,13 @@
           <site name="contract_b_hole_00" size="0.0005" pos="0 -0.012 0" group="4"/>
           <body name="roll_00">
             <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-            <joint name="roll_00_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-            <joint name="roll_00_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+            <joint name="roll_00_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+            <joint name="roll_00_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
             <joint name="contract_00" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
             <body name="disk_01" pos="0 0 0.02">
               <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-              <joint name="roll_00_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-              <joint name="roll_00_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+              <joint name="roll_00_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+              <joint name="roll_00_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
               <geom name="disk_01_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
               <site name="disk_01_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
               <site name="bend_hole_01" size="0.0005" pos="0.012 0 0" group="4"/>
@@ -57,13 +57,13 @@
               <site name="contract_b_hole_01" size="0.0005" pos="0 -0.012 0" group="4"/>
               <body name="roll_01">
                 <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                <joint name="roll_01_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                <joint name="roll_01_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                <joint name="roll_01_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                <joint name="roll_01_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                 <joint name="contract_01" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                 <body name="disk_02" pos="0 0 0.02">
                   <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                  <joint name="roll_01_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                  <joint name="roll_01_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                  <joint name="roll_01_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                  <joint name="roll_01_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                   <geom name="disk_02_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                   <site name="disk_02_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                   <site name="bend_hole_02" size="0.0005" pos="0.012 0 0" group="4"/>
@@ -71,13 +71,13 @@
                   <site name="contract_b_hole_02" size="0.0005" pos="0 -0.012 0" group="4"/>
                   <body name="roll_02">
                     <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                    <joint name="roll_02_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                    <joint name="roll_02_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                    <joint name="roll_02_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                    <joint name="roll_02_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                     <joint name="contract_02" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                     <body name="disk_03" pos="0 0 0.02">
                       <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                      <joint name="roll_02_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                      <joint name="roll_02_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                      <joint name="roll_02_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                      <joint name="roll_02_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                       <geom name="disk_03_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                       <site name="disk_03_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                       <site name="bend_hole_03" size="0.0005" pos="0.012 0 0" group="4"/>
@@ -85,13 +85,13 @@
                       <site name="contract_b_hole_03" size="0.0005" pos="0 -0.012 0" group="4"/>
                       <body name="roll_03">
                         <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                        <joint name="roll_03_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                        <joint name="roll_03_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                        <joint name="roll_03_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                        <joint name="roll_03_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                         <joint name="contract_03" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                         <body name="disk_04" pos="0 0 0.02">
                           <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                          <joint name="roll_03_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                          <joint name="roll_03_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                          <joint name="roll_03_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                          <joint name="roll_03_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                           <geom name="disk_04_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                           <site name="disk_04_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                           <site name="bend_hole_04" size="0.0005" pos="0.012 0 0" group="4"/>
@@ -99,61 +99,61 @@
                           <site name="contract_b_hole_04" size="0.0005" pos="0 -0.012 0" group="4"/>
                           <body name="roll_04">
                             <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                            <joint name="roll_04_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                            <joint name="roll_04_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                            <joint name="roll_04_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                            <joint name="roll_04_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                             <joint name="contract_04" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                             <body name="disk_05" pos="0 0 0.02">
                               <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                              <joint name="roll_04_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                              <joint name="roll_04_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                              <joint name="roll_04_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                              <joint name="roll_04_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                               <geom name="disk_05_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                               <site name="disk_05_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                               <site name="bend_hole_05" size="0.0005" pos="0.012 0 0" group="4"/>
                               <body name="roll_05">
                                 <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                                <joint name="roll_05_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                <joint name="roll_05_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                <joint name="roll_05_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                <joint name="roll_05_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                 <joint name="contract_05" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                                 <body name="disk_06" pos="0 0 0.02">
                                   <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                                  <joint name="roll_05_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                                  <joint name="roll_05_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                  <joint name="roll_05_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                  <joint name="roll_05_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                                   <geom name="disk_06_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                   <site name="disk_06_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                   <site name="bend_hole_06" size="0.0005" pos="0.012 0 0" group="4"/>
                                   <body name="roll_06">
                                     <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                                    <joint name="roll_06_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                    <joint name="roll_06_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                    <joint name="roll_06_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                    <joint name="roll_06_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                     <joint name="contract_06" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                                     <body name="disk_07" pos="0 0 0.02">
                                       <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                                      <joint name="roll_06_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                                      <joint name="roll_06_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                      <joint name="roll_06_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                      <joint name="roll_06_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                                       <geom name="disk_07_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                       <site name="disk_07_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                       <site name="bend_hole_07" size="0.0005" pos="0.012 0 0" group="4"/>
                                       <body name="roll_07">
                                         <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                                        <joint name="roll_07_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                        <joint name="roll_07_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                        <joint name="roll_07_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                        <joint name="roll_07_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                         <joint name="contract_07" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                                         <body name="disk_08" pos="0 0 0.02">
                                           <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                                          <joint name="roll_07_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                                          <joint name="roll_07_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                          <joint name="roll_07_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                          <joint name="roll_07_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                                           <geom name="disk_08_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                           <site name="disk_08_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                           <site name="bend_hole_08" size="0.0005" pos="0.012 0 0" group="4"/>
                                           <body name="roll_08">
                                             <inertial pos="0 0 0" mass="9.05486e-06" diaginertia="9.38498e-10 9.38498e-10 1.27334e-09"/>
-                                            <joint name="roll_08_x_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
-                                            <joint name="roll_08_y_a" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                            <joint name="roll_08_x_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                            <joint name="roll_08_y_a" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
                                             <joint name="contract_08" type="slide" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="21704.6" range="-0.002 0" armature="0.001" damping="4340.93" limited="true"/>
                                             <body name="disk_09" pos="0 0 0.02">
                                               <inertial pos="0 0 0" mass="0.00905486" diaginertia="9.38498e-07 9.38498e-07 1.27334e-06"/>
-                                              <joint name="roll_08_y_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
-                                              <joint name="roll_08_x_b" solreflimit="0.004" solimplimit="0.99 0.999 0.0005" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
+                                              <joint name="roll_08_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="0 1 0" limited="true"/>
+                                              <joint name="roll_08_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.019697" range="-0.218166 0.218166" armature="1e-05" damping="0.00393939" axis="1 0 0" limited="true"/>
                                               <geom name="disk_09_shell" size="0.015 0.008" type="cylinder" condim="6" friction="0.8 0.0015 0.0075" rgba="0.93 0.55 0.18 1" mass="0"/>
                                               <site name="disk_09_center" size="0.001" group="3" rgba="0.1 0.1 0.1 1"/>
                                               <site name="bend_hole_09" size="0.0005" pos="0.012 0 0" group="4"/>
