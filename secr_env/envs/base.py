@@ -93,6 +93,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         )
         self._last_action = np.full(3, -1.0)
         self._prev_action = np.full(3, -1.0)
+        self._length_cache: tuple[float, float] = (-1.0, 0.0)
 
     # --- observation ---------------------------------------------------------------------
     def _robot_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -139,9 +140,12 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _get_obs(self) -> np.ndarray:
         obs = np.concatenate([self._robot_obs(), self._task_obs()])
-        return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(
-            np.float32
-        )
+        return self._bounded(obs)
+
+    def _bounded(self, obs: np.ndarray) -> np.ndarray:
+        # np.minimum/np.maximum: np.clip's Python wrapper costs more than the arithmetic here.
+        space = self.observation_space
+        return np.minimum(np.maximum(obs, space.low), space.high).astype(np.float32)
 
     # --- task hooks (override) -----------------------------------------------------------
     def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -166,6 +170,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         self.sim.reset()
+        self._length_cache = (-1.0, 0.0)
         self._last_action = np.full(3, -1.0)
         self._prev_action = np.full(3, -1.0)
         self._task_reset()
@@ -184,7 +189,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                 f"invalid action {a.tolist()}: NaN or inf (allowed finite values, "
                 "clipped to [-1, 1])"
             )
-        a = np.clip(a, -1.0, 1.0)
+        a = np.minimum(np.maximum(a, -1.0), 1.0)
         self.sim.step(self.sim.action_to_angle(a))
         self._prev_action, self._last_action = self._last_action, a
         if self.sim.unstable:
@@ -196,10 +201,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._get_obs(), reward, bool(terminated), False, self._info(terms, success)
 
     def _safe_obs(self) -> np.ndarray:
-        obs = np.nan_to_num(np.concatenate([self._robot_obs(), self._task_obs()]))
-        return np.clip(obs, self.observation_space.low, self.observation_space.high).astype(
-            np.float32
-        )
+        return self._bounded(np.nan_to_num(np.concatenate([self._robot_obs(), self._task_obs()])))
 
     def _reward_term_names(self) -> tuple[str, ...]:
         return ()
@@ -208,13 +210,20 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         info: dict[str, Any] = {
             "is_success": bool(success),
             "tip_pos": self.idx.tip_pos(self.data),
-            "length": self.idx.length(self.data),
+            "length": self.robot_length(),
             "sim_unstable": bool(self.sim.unstable),
             "time": float(self.data.time),
         }
         info.update({f"reward_{k}": float(v) for k, v in terms.items()})
         info.update(self._task_info())
         return info
+
+    def robot_length(self) -> float:
+        """Current backbone length, m (computed once per physics state)."""
+        key = self.data.time
+        if self._length_cache[0] != key:
+            self._length_cache = (key, self.idx.length(self.data))
+        return self._length_cache[1]
 
     def disk_centers(self) -> np.ndarray:
         """Disk-centre positions in the world frame, m, shape (n_disks, 3)."""

@@ -51,6 +51,7 @@ class BendEnv(RollingDiskEnv):
         self._set_weights(distance=w_distance, success=w_success, control=w_control)
         super().__init__(variant=variant, **kwargs)
         self.target = np.zeros(3)
+        self._tip_error = 0.0
 
     def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return np.full(6, -1.0), np.full(6, 1.0)
@@ -64,12 +65,14 @@ class BendEnv(RollingDiskEnv):
         # Targets are in the robot's frame of the workspace sample, which is the world frame
         # (same scene, same mount).
         self.target = ws.tip_pos[i].copy()
+        self._tip_error = float(np.linalg.norm(self.idx.tip_pos(self.data) - self.target))
 
     def _reward_term_names(self) -> tuple[str, ...]:
         return tuple(self._weights)
 
     def _task_step(self) -> tuple[dict[str, float], bool, bool]:
         err = float(np.linalg.norm(self.idx.tip_pos(self.data) - self.target))
+        self._tip_error = err
         success = err < BEND_SUCCESS_M
         terms = {
             "distance": -self._weights["distance"] * err / 0.05,
@@ -81,7 +84,7 @@ class BendEnv(RollingDiskEnv):
     def _task_info(self) -> dict[str, Any]:
         return {
             "target": self.target.copy(),
-            "tip_error": float(np.linalg.norm(self.idx.tip_pos(self.data) - self.target)),
+            "tip_error": self._tip_error,
         }
 
     def _task_state(self) -> Any:
@@ -129,7 +132,7 @@ class ContractEnv(RollingDiskEnv):
         return np.array([0.0, -L]), np.array([L, L])
 
     def _task_obs(self) -> np.ndarray:
-        length = self.idx.length(self.data)
+        length = self.robot_length()
         return np.array([self.target_length, length - self.target_length])
 
     def _task_reset(self) -> None:
@@ -141,7 +144,7 @@ class ContractEnv(RollingDiskEnv):
         return tuple(self._weights)
 
     def _task_step(self) -> tuple[dict[str, float], bool, bool]:
-        err = abs(self.idx.length(self.data) - self.target_length)
+        err = abs(self.robot_length() - self.target_length)
         success = err < CONTRACT_SUCCESS_M
         base = self.data.site_xpos[self.idx.base_site]
         lateral = float(np.hypot(*(self.idx.tip_pos(self.data) - base)[:2]))
@@ -156,7 +159,7 @@ class ContractEnv(RollingDiskEnv):
     def _task_info(self) -> dict[str, Any]:
         return {
             "target_length": self.target_length,
-            "length_error": abs(self.idx.length(self.data) - self.target_length),
+            "length_error": abs(self.robot_length() - self.target_length),
         }
 
     def _task_state(self) -> Any:

@@ -41,6 +41,8 @@ class RobotIndex:
     tip_site: int
     base_site: int
     pulley_radius_m: float
+    rest_length_m: float
+    """Length of the uncontracted robot, m."""
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel, params: RobotParams) -> RobotIndex:
@@ -70,6 +72,7 @@ class RobotIndex:
             tip_site=model.site(nm.TIP_SITE).id,
             base_site=model.site(nm.BASE_SITE).id,
             pulley_radius_m=params.pulley_radius_m,
+            rest_length_m=params.length_m(),
         )
 
     # --- read-out ------------------------------------------------------------------------
@@ -118,14 +121,11 @@ class RobotIndex:
     def length(self, data: mujoco.MjData) -> float:
         """Backbone length from the base face to the tip face, m.
 
-        Base-face-to-first-centre + the centre-to-centre polyline + last-centre-to-tip-face:
-        pure rolling keeps it constant, contraction shortens it.
+        Base face to the first centre, the centre-to-centre polyline, the last centre to the tip
+        face: ``sum(2 r_n) - sum(contraction)``, since every centre distance is exactly
+        ``r_j + r_{j+1}`` less its slide. Pure rolling keeps it constant.
         """
-        c = data.xpos[self.disk_body]
-        ends = np.linalg.norm(c[0] - data.site_xpos[self.base_site]) + np.linalg.norm(
-            data.site_xpos[self.tip_site] - c[-1]
-        )
-        return float(ends + np.linalg.norm(np.diff(c, axis=0), axis=1).sum())
+        return self.rest_length_m + float(data.qpos[self.slide_qpos].sum())
 
     # --- write --------------------------------------------------------------------------
     def set_rolling_angles(self, data: mujoco.MjData, theta: np.ndarray) -> None:

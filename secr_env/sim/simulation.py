@@ -8,6 +8,7 @@ step (sampled rate limiter): the set-point moves towards the command by at most
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import mujoco
@@ -66,7 +67,7 @@ class Simulation:
 
     def action_to_angle(self, action: np.ndarray) -> np.ndarray:
         """Map normalised commands in [-1, 1] linearly onto each servo's range, rad, shape (3,)."""
-        return 0.5 * (np.clip(action, -1.0, 1.0) + 1.0) * self.servo_range_rad
+        return 0.5 * (np.minimum(np.maximum(action, -1.0), 1.0) + 1.0) * self.servo_range_rad
 
     def step(self, target_rad: np.ndarray) -> bool:
         """Advance one control step towards servo angles ``target_rad`` (rad, shape (3,)).
@@ -75,18 +76,25 @@ class Simulation:
         stepping stops at the first bad physics step, so the state is never one that MuJoCo
         silently reset.
         """
-        delta = np.clip(target_rad - self.setpoint_rad, -self._max_servo_step, self._max_servo_step)
-        self.setpoint_rad = np.clip(self.setpoint_rad + delta, 0.0, self.servo_range_rad)
+        # np.minimum/np.maximum: np.clip's Python wrapper costs more than the arithmetic here.
+        step = self._max_servo_step
+        delta = np.minimum(np.maximum(target_rad - self.setpoint_rad, -step), step)
+        self.setpoint_rad = np.minimum(
+            np.maximum(self.setpoint_rad + delta, 0.0), self.servo_range_rad
+        )
         self.data.ctrl[self.idx.actuator] = self.setpoint_rad
         before = self._warning_count()
         for _ in range(self.frame_skip):
+            t = self.data.time
             mujoco.mj_step(self.model, self.data)
-            if self._warning_count() != before:
+            # MuJoCo's silent auto-reset on divergence sets the time back to 0: stop at once.
+            if self.data.time <= t:
                 self.unstable = True
                 break
-        if not self.unstable and not (
-            np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel))
-        ):
+        if self._warning_count() != before:
+            self.unstable = True
+        # A NaN or inf anywhere makes the sums non-finite (one reduction each, no temporaries).
+        if not self.unstable and not math.isfinite(self.data.qpos.sum() + self.data.qvel.sum()):
             self.unstable = True
         return self.unstable
 
