@@ -24,7 +24,7 @@ from secr_env.tasks.grasp import (
 # z = 0.46 m and curls towards +x.
 NOMINAL_POS_M: dict[str, dict[str, tuple[float, float, float]]] = {
     "secr": {
-        "box": (0.060, 0.0, 0.400),
+        "box": (0.060, 0.0, 0.405),
         "mouse": (0.060, 0.0, 0.410),
         "duster": (0.060, 0.0, 0.390),
         "cylinder": (0.065, 0.0, 0.400),
