@@ -10,17 +10,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from secr_env.model.params import PRESETS, RobotParams
-
-
-def install_mujoco_warning_handler() -> None:
-    """Route MuJoCo warnings to stderr instead of ``MUJOCO_LOG.TXT`` in the working directory."""
-    import mujoco
-
-    def _warn(msg: bytes | str) -> None:
-        text = msg.decode() if isinstance(msg, bytes) else msg
-        print(f"MuJoCo warning: {text.strip()}", file=sys.stderr)
-
-    mujoco.set_mju_user_warning(_warn)
+from secr_env.sim.warnings import install_mujoco_warning_handler
 
 
 def parse_overrides(items: Sequence[str]) -> dict[str, Any]:

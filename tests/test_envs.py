@@ -240,3 +240,14 @@ def test_sb3_subproc_vec_env_steps_every_id():
             obs, r, done, info = venv.step(np.stack([venv.action_space.sample()] * 2))
         assert obs.shape[0] == 2 and np.all(np.isfinite(r))
         venv.close()
+
+
+def test_divergence_writes_no_mujoco_log_in_cwd(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    e = gym.make("CCECR-Bend-v0")
+    e.reset(seed=0)
+    e.unwrapped.data.qvel[:] = 1e12
+    *_, trunc, info = e.step(np.zeros(3))
+    assert trunc and info["sim_unstable"]
+    assert int(sum(w.number for w in e.unwrapped.data.warning)) > 0  # MuJoCo did warn
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()

@@ -17,6 +17,7 @@ import numpy as np
 from secr_env.model.generator import build_scene_spec
 from secr_env.model.params import RobotParams
 from secr_env.sim.robot import RobotIndex
+from secr_env.sim.warnings import install_mujoco_warning_handler
 
 SceneHook = Callable[[mujoco.MjSpec], None]
 
@@ -40,6 +41,7 @@ class Simulation:
     ) -> None:
         if isinstance(frame_skip, bool) or not isinstance(frame_skip, int) or frame_skip < 1:
             raise ValueError(f"invalid frame_skip={frame_skip!r}: allowed an integer >= 1")
+        install_mujoco_warning_handler()
         self.params = params
         self.frame_skip = frame_skip
         spec = build_scene_spec(params, scene=scene)
