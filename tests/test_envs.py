@@ -209,13 +209,14 @@ def test_human_render_without_display_raises(monkeypatch):
 
 
 @pytest.mark.parametrize("mode", ["sync", "async"])
-def test_make_vec_steps(mode):
-    envs = gym.make_vec("CCECR-Contract-v0", num_envs=2, vectorization_mode=mode)
+@pytest.mark.parametrize("env_id", IDS)
+def test_make_vec_steps(env_id, mode):
+    envs = gym.make_vec(env_id, num_envs=2, vectorization_mode=mode)
     obs, _ = envs.reset(seed=0)
     assert obs.shape[0] == 2
     for _ in range(3):
         obs, r, term, trunc, info = envs.step(envs.action_space.sample())
-    assert r.shape == (2,)
+    assert r.shape == (2,) and np.all(np.isfinite(obs))
     envs.close()
 
 
