@@ -252,3 +252,28 @@ def test_divergence_writes_no_mujoco_log_in_cwd(tmp_path, monkeypatch):
     assert trunc and info["sim_unstable"]
     assert int(sum(w.number for w in e.unwrapped.data.warning)) > 0  # MuJoCo did warn
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+def test_robot_observation_matches_robot_index_read_out(env):
+    # The observation's joint part comes from precomputed qpos/qvel maps; it must equal the
+    # named read-outs it stands for, in the documented order.
+    env.reset(seed=1)
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        env.step(rng.uniform(-1, 1, 3).astype(np.float32))
+    u = env.unwrapped
+    s, d = u.idx, u.data
+    expected = np.concatenate(
+        [
+            s.rolling_angles(d).ravel(),
+            s.rolling_rates(d).ravel(),
+            s.contraction(d),
+            s.contraction_rates(d),
+            s.tendon_lengths(d),
+            2.0 * u.sim.setpoint_rad / u.sim.servo_range_rad - 1.0,
+            s.tendon_tensions(d),
+            s.tip_pos(d),
+            s.tip_axis(d),
+        ]
+    )
+    np.testing.assert_allclose(u._robot_obs(), expected, rtol=0, atol=1e-12)

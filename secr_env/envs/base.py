@@ -83,6 +83,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self._renderer: mujoco.Renderer | None = None
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.sim.control_dt))}
 
+        self._build_state_maps()
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
         lo, hi = self._robot_obs_bounds()
         tlo, thi = self._task_obs_bounds()
@@ -124,19 +125,41 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _robot_obs(self) -> np.ndarray:
         s, d = self.idx, self.data
+        # Rolling angles/contraction and their rates are linear in qpos/qvel: one matrix-vector
+        # product each instead of a dozen small gathers (the observation is on the hot path).
+        q = self._qpos_map @ d.qpos
+        v = self._qvel_map @ d.qvel
+        na = self._n_angles
         return np.concatenate(
             [
-                s.rolling_angles(d).ravel(),
-                s.rolling_rates(d).ravel(),
-                s.contraction(d),
-                s.contraction_rates(d),
-                s.tendon_lengths(d),
-                2.0 * self.sim.setpoint_rad / self.sim.servo_range_rad - 1.0,
-                s.tendon_tensions(d),
-                s.tip_pos(d),
-                s.tip_axis(d),
+                q[:na],
+                v[:na],
+                q[na:],
+                v[na:],
+                d.ten_length[s.tendon],
+                self._setpoint_scale * self.sim.setpoint_rad - 1.0,
+                d.actuator_force[s.actuator] * (1.0 / s.pulley_radius_m),
+                d.site_xpos[s.tip_site],
+                d.site_xmat[s.tip_site, 2::3],
             ]
         )
+
+    def _build_state_maps(self) -> None:
+        """Matrices taking qpos (qvel) to [rolling angles (J*A), contraction (J)] (rates)."""
+        s, m = self.idx, self.model
+        na = s.hinge_a_qpos.size
+        nj = s.slide_qpos.size
+        qmap = np.zeros((na + nj, m.nq))
+        vmap = np.zeros((na + nj, m.nv))
+        rows = np.arange(na)
+        qmap[rows, s.hinge_a_qpos.ravel()] = 1.0
+        qmap[rows, s.hinge_b_qpos.ravel()] = 1.0
+        vmap[rows, s.hinge_a_dof.ravel()] = 1.0
+        vmap[rows, s.hinge_b_dof.ravel()] = 1.0
+        qmap[na + np.arange(nj), s.slide_qpos] = -1.0
+        vmap[na + np.arange(nj), s.slide_dof] = -1.0
+        self._qpos_map, self._qvel_map, self._n_angles = qmap, vmap, na
+        self._setpoint_scale = 2.0 / self.sim.servo_range_rad
 
     def _get_obs(self) -> np.ndarray:
         obs = np.concatenate([self._robot_obs(), self._task_obs()])
