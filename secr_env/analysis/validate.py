@@ -70,6 +70,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from secr_env._checks import check_choice, check_real, fail
 from secr_env._io import atomic_path, write_text_atomic
 from secr_env.analysis.fitting import fit_circle, fit_log_spiral
 from secr_env.model import analytic
@@ -114,21 +115,13 @@ _CONTROLLED_FIELDS = ("stiffness_law", "bend_tendon_azimuth_rad", "contraction_e
 
 
 def _check_choice(name: str, value: Any, choices: Sequence[str]) -> str:
-    if not isinstance(value, str) or value.lower() not in choices:
-        raise ValueError(f"invalid {name}={value!r}: allowed one of {list(choices)}")
-    return value.lower()
+    if not isinstance(value, str):
+        fail(name, value, f"one of {list(choices)}")
+    return check_choice(name, value.lower(), choices)
 
 
 def _check_real(name: str, value: Any, lo: float, hi: float, *, lo_open: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"invalid {name}={value!r}: allowed a real number")
-    x = float(value)
-    if not math.isfinite(x):
-        raise ValueError(f"invalid {name}={value!r}: allowed a finite number")
-    if (x <= lo if lo_open else x < lo) or x > hi:
-        lb = "(" if lo_open else "["
-        raise ValueError(f"invalid {name}={value!r}: allowed {lb}{lo:g}, {hi:g}]")
-    return x
+    return check_real(name, value, lo, hi, lo_open=lo_open)
 
 
 def _check_int(name: str, value: Any, lo: int) -> int:

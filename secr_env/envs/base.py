@@ -6,6 +6,7 @@ Subclasses add the task: target sampling, task observations, reward terms and su
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Any
 
@@ -14,6 +15,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
+from secr_env._checks import check_real
 from secr_env.model.params import RobotParams, preset
 from secr_env.sim.simulation import SceneHook, Simulation
 
@@ -313,10 +315,10 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _set_weights(self, **weights: float) -> None:
         """Validate and store reward weights (``w_<term>`` keyword arguments)."""
-        self._weights = {k: float(v) for k, v in weights.items()}
-        for k, v in self._weights.items():
-            if not np.isfinite(v) or v < 0:
-                raise ValueError(f"invalid w_{k}={v!r}: allowed a finite number >= 0")
+        self._weights = {
+            k: check_real(f"w_{k}", v, 0.0, math.inf, lo_open=False, hi_open=True)
+            for k, v in weights.items()
+        }
 
     def _task_state(self) -> Any:
         return None

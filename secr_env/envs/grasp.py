@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import mujoco
 import numpy as np
 
+from secr_env._checks import check_choice, check_real
 from secr_env.envs.base import RollingDiskEnv
 from secr_env.tasks.grasp import (
     MASS_RANGE,
@@ -90,11 +92,9 @@ class GraspEnv(RollingDiskEnv):
         robot: dict[str, Any] | None = None,
         **kwargs: Any,
     ) -> None:
-        if object not in (*OBJECTS, "random"):
-            raise ValueError(f"invalid object={object!r}: allowed {[*OBJECTS, 'random']}")
+        check_choice("object", object, (*OBJECTS, "random"))
         for name, v in (("grasp_time_s", grasp_time_s), ("hold_time_s", hold_time_s)):
-            if not np.isfinite(v) or v <= 0:
-                raise ValueError(f"invalid {name}={v!r}: allowed a finite number > 0 (s)")
+            check_real(name, v, 0.0, math.inf, hi_open=True, unit="s")
         self._set_weights(contact=w_contact, drop=w_drop, held=w_held, control=w_control)
         self.object_choice = object
         self.randomize = bool(randomize)

@@ -36,6 +36,8 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any, Literal
 
+from secr_env._checks import check_choice, check_real, fail
+
 StiffnessLaw = Literal["material", "uniform"]
 RollingAxes = Literal["two", "one"]
 TendonEnd = Literal["half", "tip"]
@@ -213,39 +215,19 @@ class RobotParams:
         return {f.name: getattr(self, f.name) for f in fields(self) if not f.name.startswith("_")}
 
 
+_LABEL = "robot parameter "
+
+
 def _fail(name: str, value: Any, allowed: str) -> None:
-    raise ValueError(f"invalid robot parameter {name}={value!r}: allowed {allowed}")
+    fail(name, value, allowed, _LABEL)
 
 
-def _check_real(
-    p: RobotParams,
-    name: str,
-    lo: float,
-    hi: float,
-    *,
-    lo_open: bool = True,
-    hi_open: bool = False,
-    unit: str = "",
-) -> float:
-    value = getattr(p, name)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        _fail(name, value, f"a real number{' in ' + unit if unit else ''}")
-    x = float(value)
-    if not math.isfinite(x):
-        _fail(name, value, "a finite number")
-    below = x <= lo if lo_open else x < lo
-    above = x >= hi if hi_open else x > hi
-    if below or above:
-        lb = "(" if lo_open else "["
-        rb = ")" if hi_open else "]"
-        _fail(name, value, f"{lb}{lo:g}, {hi:g}{rb}{' ' + unit if unit else ''}")
-    return x
+def _check_real(p: RobotParams, name: str, lo: float, hi: float, **kwargs: Any) -> float:
+    return check_real(name, getattr(p, name), lo, hi, label=_LABEL, **kwargs)
 
 
 def _check_choice(p: RobotParams, name: str, choices: tuple[str, ...]) -> None:
-    value = getattr(p, name)
-    if value not in choices:
-        _fail(name, value, f"one of {list(choices)}")
+    check_choice(name, getattr(p, name), choices, _LABEL)
 
 
 def _validate(p: RobotParams) -> None:
