@@ -122,6 +122,11 @@ def build_parser() -> argparse.ArgumentParser:
     from secr_env.analysis.validate import add_validate_parser
 
     add_validate_parser(sub)
+
+    from secr_env.training.cli import add_evaluate_parser, add_train_parser
+
+    add_train_parser(sub)
+    add_evaluate_parser(sub)
     return parser
 
 

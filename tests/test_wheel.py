@@ -23,6 +23,8 @@ def test_wheel_installs_and_generates_both_robots(tmp_path):
     names = zipfile.ZipFile(wheel).namelist()
     assert "secr_env/xml_templates/scene.xml" in names
     assert "secr_env/assets/computer_mouse.obj" in names
+    assert "secr_env/xml_templates/grasp_scene.xml" in names
+    assert {f"secr_env/hyperparams/{a}.yml" for a in ("ppo", "sac", "td3")} <= set(names)
 
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)

@@ -1,0 +1,29 @@
+# PPO hyper-parameters, keyed by env id (rl-baselines3-zoo style). ``default`` applies to every
+# id; an id's entry is merged over it. Keys other than policy / n_timesteps / n_envs / normalize
+# go to the PPO constructor. ``lin_<x>`` for a learning rate is a linear schedule from x to 0.
+default:
+  policy: MlpPolicy
+  n_timesteps: 1000000
+  n_envs: 8
+  normalize: true
+  n_steps: 512
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: 3.0e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch: {pi: [256, 256], vf: [256, 256]}
+    activation_fn: Tanh
+    log_std_init: -0.5
+
+SECR-Bend-v0: {}
+CCECR-Bend-v0: {}
+SECR-Contract-v0: {}
+CCECR-Contract-v0: {}
+SECR-Grasp-v0:
+  n_timesteps: 3000000
+CCECR-Grasp-v0:
+  n_timesteps: 3000000

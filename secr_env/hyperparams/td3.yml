@@ -1,0 +1,28 @@
+# TD3 hyper-parameters, keyed by env id (rl-baselines3-zoo style); see ppo.yml.
+# ``noise_type: normal`` with ``noise_std`` adds Gaussian action noise.
+default:
+  policy: MlpPolicy
+  n_timesteps: 500000
+  n_envs: 1
+  normalize: false
+  learning_rate: 1.0e-3
+  buffer_size: 1000000
+  batch_size: 256
+  learning_starts: 5000
+  gamma: 0.99
+  tau: 0.005
+  train_freq: 1
+  gradient_steps: 1
+  noise_type: normal
+  noise_std: 0.1
+  policy_kwargs:
+    net_arch: [400, 300]
+
+SECR-Bend-v0: {}
+CCECR-Bend-v0: {}
+SECR-Contract-v0: {}
+CCECR-Contract-v0: {}
+SECR-Grasp-v0:
+  n_timesteps: 1000000
+CCECR-Grasp-v0:
+  n_timesteps: 1000000

@@ -1,0 +1,254 @@
+"""Training runs: resolved config, vec envs, callbacks, signal-safe saving, resume."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.metadata
+import json
+import os
+import signal
+import sys
+import warnings
+from pathlib import Path
+from typing import Any
+
+from secr_env._io import write_text_atomic
+from secr_env.training.hyperparams import ALGOS, algo_kwargs, load_hyperparams
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+#: Exit codes: 0 finished; 130 interrupted by SIGINT (or KeyboardInterrupt); 143 by SIGTERM.
+EXIT_SIGINT = 128 + signal.SIGINT
+EXIT_SIGTERM = 128 + signal.SIGTERM
+
+
+@dataclasses.dataclass
+class TrainConfig:
+    env: str
+    algo: str = "ppo"
+    timesteps: int | None = None  # None: the hyper-parameters' n_timesteps
+    n_envs: int | None = None  # None: the hyper-parameters' n_envs
+    seed: int = 0
+    env_kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
+    hyperparams: str | None = None
+    log_dir: str = "logs"
+    save_freq: int = 0  # total env steps between checkpoints; 0: none
+    eval_freq: int = 0  # total env steps between evaluations; 0: none
+    eval_episodes: int = 10
+    resume: str | None = None
+    device: str = "cpu"
+    normalize: bool | None = None  # None: the hyper-parameters' normalize
+    progress: bool = True
+    torch_threads: int = 1
+    verbose: int = 0
+
+
+@dataclasses.dataclass
+class TrainResult:
+    run_dir: Path
+    model_path: Path  # final_model.zip, or interrupted_model.zip
+    num_timesteps: int
+    interrupted: bool
+    signal: int | None  # the signal that interrupted, if any
+
+
+def run_dir_for(cfg: TrainConfig) -> Path:
+    env = cfg.env.split(":", 1)[-1]
+    return Path(cfg.log_dir) / f"{env}_{cfg.algo}_s{cfg.seed}"
+
+
+def package_versions() -> dict[str, str | None]:
+    out: dict[str, str | None] = {}
+    for name in ("secr_env", "mujoco", "gymnasium", "stable_baselines3", "torch", "numpy"):
+        dist = {"secr_env": "secr-env", "stable_baselines3": "stable-baselines3"}.get(name, name)
+        try:
+            out[name] = importlib.metadata.version(dist)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = None
+    return out
+
+
+def _progress_available() -> bool:
+    try:
+        import rich  # noqa: F401
+        import tqdm  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+class _SignalState:
+    received: int | None = None
+
+
+def install_signal_handlers() -> dict[int, Any]:
+    """SIGINT and SIGTERM raise KeyboardInterrupt (a background process otherwise ignores SIGINT
+    and SIGTERM kills without cleanup). Returns the previous handlers."""
+
+    def handler(signum: int, _frame: Any) -> None:
+        _SignalState.received = signum
+        raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
+
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        previous[sig] = signal.signal(sig, handler)
+    return previous
+
+
+def restore_signal_handlers(previous: dict[int, Any]) -> None:
+    for sig, h in previous.items():
+        signal.signal(sig, h)
+
+
+def _close(venv: Any) -> None:
+    if venv is None:
+        return
+    try:
+        venv.close()
+    except (EOFError, BrokenPipeError, ConnectionResetError, OSError):
+        pass
+
+
+def train(cfg: TrainConfig) -> TrainResult:
+    """Run one training; see the module docstring of :mod:`secr_env.training`.
+
+    A KeyboardInterrupt (SIGINT/SIGTERM once :func:`install_signal_handlers` ran) during training
+    saves ``interrupted_model.zip`` and returns with ``interrupted=True``.
+    """
+    import numpy as np
+    import torch
+    from stable_baselines3.common.utils import set_random_seed
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from secr_env.training.callbacks import AtomicCheckpointCallback, SuccessEvalCallback
+    from secr_env.training.checkpoints import (
+        algo_class,
+        infer_algo,
+        load_model,
+        save_model_atomic,
+        save_vecnormalize_atomic,
+        vecnormalize_path_for,
+    )
+    from secr_env.training.envs import make_vec_env
+
+    if cfg.algo not in ALGOS:
+        raise ValueError(f"unknown algorithm {cfg.algo!r}; choose from {ALGOS}")
+    if cfg.resume is not None:
+        resumed_algo = infer_algo(cfg.resume)  # validates the checkpoint before anything starts
+        if resumed_algo != cfg.algo:
+            raise ValueError(f"checkpoint {cfg.resume} is a {resumed_algo} model, not {cfg.algo}")
+    hp = load_hyperparams(cfg.algo, cfg.env, cfg.hyperparams)
+    timesteps = int(cfg.timesteps if cfg.timesteps is not None else hp.get("n_timesteps", 1e6))
+    n_envs = int(cfg.n_envs if cfg.n_envs is not None else hp.get("n_envs", 1))
+    normalize = cfg.normalize if cfg.normalize is not None else hp.get("normalize", False)
+    norm_kwargs = normalize if isinstance(normalize, dict) else {}
+    normalize = bool(normalize)
+
+    torch.set_num_threads(int(cfg.torch_threads))
+    set_random_seed(cfg.seed)
+    run_dir = run_dir_for(cfg)
+    run_dir.mkdir(parents=True, exist_ok=True)
+
+    venv = eval_env = model = None
+    interrupted = completed = False
+    _SignalState.received = None
+    try:
+        venv = make_vec_env(cfg.env, n_envs, cfg.seed, cfg.env_kwargs)
+        if normalize:
+            vn_path = vecnormalize_path_for(cfg.resume) if cfg.resume else None
+            if vn_path is not None:
+                venv = VecNormalize.load(str(vn_path), venv)
+                venv.training = True
+            else:
+                venv = VecNormalize(venv, **norm_kwargs)
+        if cfg.resume is not None:
+            model = load_model(cfg.resume, cfg.algo, env=venv, device=cfg.device)
+            model.set_random_seed(cfg.seed)
+        else:
+            cls = algo_class(cfg.algo)
+            kwargs = algo_kwargs(cfg.algo, hp, int(np.prod(venv.action_space.shape)))
+            model = cls(
+                hp.get("policy", "MlpPolicy"),
+                venv,
+                seed=cfg.seed,
+                device=cfg.device,
+                verbose=cfg.verbose,
+                **kwargs,
+            )
+        callbacks = []
+        if cfg.save_freq > 0:
+            callbacks.append(AtomicCheckpointCallback(cfg.save_freq, run_dir, cfg.algo))
+        if cfg.eval_freq > 0:
+            eval_env = make_vec_env(cfg.env, 1, cfg.seed + 10_000, cfg.env_kwargs)
+            if normalize:
+                eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
+            callbacks.append(
+                SuccessEvalCallback(
+                    eval_env,
+                    cfg.eval_freq,
+                    cfg.eval_episodes,
+                    run_dir,
+                    eval_seed=cfg.seed + 10_000,
+                    verbose=cfg.verbose,
+                )
+            )
+        progress = cfg.progress and _progress_available()
+        if cfg.progress and not progress:
+            warnings.warn(
+                "progress bar needs tqdm and rich (pip install 'secr-env[train]'); disabled",
+                stacklevel=2,
+            )
+        config = {
+            "args": dataclasses.asdict(cfg),
+            "run_dir": str(run_dir),
+            "timesteps": timesteps,
+            "n_envs": n_envs,
+            "normalize": normalize,
+            "hyperparams": hp,
+            "resumed_from": cfg.resume,
+            "resumed_at_timesteps": int(model.num_timesteps) if cfg.resume else None,
+            "versions": package_versions(),
+            "torch_threads": torch.get_num_threads(),
+            "python": sys.version.split()[0],
+        }
+        write_text_atomic(
+            run_dir / "config.json", json.dumps(config, indent=2, sort_keys=True, default=str)
+        )
+        model.learn(
+            total_timesteps=timesteps,
+            callback=callbacks,
+            reset_num_timesteps=cfg.resume is None,
+            progress_bar=progress,
+        )
+        completed = True
+    except KeyboardInterrupt:
+        if model is None:
+            raise
+        interrupted = True
+    finally:
+        # A second signal while saving must not leave a half-written file: ignore them now.
+        old = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            if model is not None and (interrupted or completed):
+                name = "interrupted_model.zip" if interrupted else "final_model.zip"
+                model_path = save_model_atomic(model, run_dir / name)
+                vn = model.get_vec_normalize_env()
+                if vn is not None:
+                    save_vecnormalize_atomic(vn, run_dir / "vecnormalize.pkl")
+            _close(venv)
+            _close(eval_env)
+        finally:
+            restore_signal_handlers(old)
+    return TrainResult(
+        run_dir=run_dir,
+        model_path=model_path,
+        num_timesteps=int(model.num_timesteps),
+        interrupted=interrupted,
+        signal=_SignalState.received,
+    )
+
+
+def exit_code(result: TrainResult) -> int:
+    if not result.interrupted:
+        return 0
+    return EXIT_SIGTERM if result.signal == signal.SIGTERM else EXIT_SIGINT

@@ -1,0 +1,175 @@
+"""Training infrastructure: train.py run dir, resume, signals, corrupt checkpoints, determinism."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+pytest.importorskip("yaml")
+
+from secr_env.training import TrainConfig, evaluate, load_model, train  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV = "SECR-Bend-v0"
+ENV_KWARGS = {"max_episode_steps": 50}
+TINY = """\
+default:
+  n_steps: 64
+  batch_size: 64
+  n_epochs: 1
+  normalize: false
+  policy_kwargs:
+    net_arch: {pi: [16], vf: [16]}
+"""
+
+
+def _hp(tmp: Path) -> Path:
+    tmp.mkdir(parents=True, exist_ok=True)
+    p = tmp / "tiny.yml"
+    p.write_text(TINY)
+    return p
+
+
+def _train_cmd(tmp: Path, *extra: str) -> list[str]:
+    return [
+        sys.executable,
+        str(ROOT / "train.py"),
+        "--env",
+        ENV,
+        "--algo",
+        "ppo",
+        "--hyperparams",
+        str(_hp(tmp)),
+        "--log-dir",
+        str(tmp / "logs"),
+        "--env-kwargs",
+        json.dumps(ENV_KWARGS),
+        "--no-progress",
+        *extra,
+    ]
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    env.setdefault("MUJOCO_GL", "egl")
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    return env
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory) -> Path:
+    tmp = tmp_path_factory.mktemp("smoke")
+    cmd = _train_cmd(
+        tmp,
+        *("--timesteps", "256", "--n-envs", "2", "--seed", "3"),
+        *("--save-freq", "128", "--eval-freq", "128", "--eval-episodes", "2"),
+    )
+    proc = subprocess.run(cmd, env=_env(), capture_output=True, text=True, timeout=180)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return tmp / "logs" / f"{ENV}_ppo_s3"
+
+
+def _config(tmp: Path, **kw) -> TrainConfig:
+    base = dict(
+        env=ENV,
+        algo="ppo",
+        timesteps=128,
+        n_envs=1,
+        seed=0,
+        env_kwargs=dict(ENV_KWARGS),
+        hyperparams=str(_hp(tmp)),
+        log_dir=str(tmp / "logs"),
+        progress=False,
+    )
+    base.update(kw)
+    return TrainConfig(**base)
+
+
+def test_smoke_run_dir(smoke_run: Path):
+    for name in ("config.json", "ppo_128_steps.zip", "best_model.zip", "final_model.zip"):
+        assert (smoke_run / name).is_file(), name
+    cfg = json.loads((smoke_run / "config.json").read_text())
+    assert cfg["hyperparams"]["n_steps"] == 64
+    assert cfg["torch_threads"] == 1
+    assert set(cfg["versions"]) >= {"mujoco", "gymnasium", "stable_baselines3", "torch", "numpy"}
+    ev = np.load(smoke_run / "evaluations.npz")
+    assert list(ev["timesteps"]) == [128, 256]
+    assert np.all((ev["success_rate"] >= 0) & (ev["success_rate"] <= 1))
+    assert ev["mean_reward"].shape == (2,)
+    assert load_model(smoke_run / "final_model.zip").num_timesteps == 256
+    assert not list(smoke_run.glob("*.partial*"))
+
+
+def test_resume_continues_timesteps(smoke_run: Path, tmp_path: Path):
+    ckpt = smoke_run / "ppo_128_steps.zip"
+    assert load_model(ckpt).num_timesteps == 128
+    result = train(_config(tmp_path, resume=str(ckpt), timesteps=128))
+    assert not result.interrupted
+    assert result.num_timesteps >= 256
+    assert load_model(result.model_path).num_timesteps == result.num_timesteps
+    assert json.loads((result.run_dir / "config.json").read_text())["resumed_at_timesteps"] == 128
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_saves_interrupted_model(tmp_path: Path, sig: int):
+    cmd = _train_cmd(tmp_path, "--timesteps", "10000000", "--n-envs", "1", "--save-freq", "64")
+    proc = subprocess.Popen(
+        cmd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    run_dir = tmp_path / "logs" / f"{ENV}_ppo_s0"
+    try:
+        deadline = time.monotonic() + 120
+        # config.json is written just before learning starts; the first checkpoint shows steps ran.
+        for name in ("config.json", "ppo_64_steps.zip"):
+            while not (run_dir / name).is_file():
+                assert proc.poll() is None, proc.communicate()[0]
+                assert time.monotonic() < deadline, f"no {name}"
+                time.sleep(0.05)
+        proc.send_signal(sig)
+        out, _ = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 128 + sig, out
+    model = load_model(run_dir / "interrupted_model.zip")
+    assert model.num_timesteps >= 64
+    assert not (run_dir / "final_model.zip").exists()
+
+
+def test_truncated_checkpoint_raises_clear_error(smoke_run: Path, tmp_path: Path):
+    data = (smoke_run / "ppo_128_steps.zip").read_bytes()
+    bad = tmp_path / "ppo_128_steps.zip"
+    bad.write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match="is not a valid stable-baselines3 model"):
+        load_model(bad)
+    with pytest.raises(ValueError, match="is not a valid stable-baselines3 model"):
+        train(_config(tmp_path, resume=str(bad)))
+
+
+def test_same_seed_same_weights(tmp_path: Path):
+    a = train(_config(tmp_path / "a", seed=7))
+    b = train(_config(tmp_path / "b", seed=7))
+    sa = load_model(a.model_path).policy.state_dict()
+    sb = load_model(b.model_path).policy.state_dict()
+    assert sa.keys() == sb.keys()
+    for k in sa:
+        assert np.array_equal(sa[k].numpy(), sb[k].numpy()), k
+
+
+def test_evaluate_reports_success_rate_with_ci(smoke_run: Path):
+    r = evaluate(smoke_run / "best_model.zip", None, episodes=3, seed=0)
+    assert r["env"] == ENV
+    assert 0.0 <= r["success_rate"] <= 1.0
+    lo, hi = r["success_ci95"]
+    assert 0.0 <= lo <= r["success_rate"] <= hi <= 1.0
+    assert r["mean_length"] == 50
+    assert np.isfinite(r["mean_return"]) and r["std_return"] >= 0
