@@ -1,0 +1,43 @@
+"""Plot evaluation success rate and mean return against timesteps from ``evaluations.npz``.
+
+Run: ``python benchmarks/plot_learning_curve.py RUN_DIR [RUN_DIR ...] -o curve.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from secr_env._io import atomic_path  # noqa: E402
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", nargs="+")
+    parser.add_argument("-o", "--output", required=True)
+    args = parser.parse_args()
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.4), dpi=100)
+    for run in args.runs:
+        d = np.load(Path(run) / "evaluations.npz")
+        label = Path(run).name
+        ax1.plot(d["timesteps"], d["success_rate"], marker="o", label=label)
+        ax2.plot(d["timesteps"], d["mean_reward"], marker="o", label=label)
+    ax1.set(xlabel="timesteps", ylabel="evaluation success rate", ylim=(-0.02, 1.02))
+    ax2.set(xlabel="timesteps", ylabel="evaluation mean return")
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+    ax1.legend(fontsize=8)
+    fig.tight_layout()
+    with atomic_path(args.output) as tmp:
+        fig.savefig(tmp, format="png")
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()
