@@ -9,7 +9,9 @@ the mean return and, for Bend, the median final tip error:
 * ``trained``: ``--model PATH`` (VecNormalize statistics next to it are applied, frozen).
 
 Run: ``PYTHONPATH=. python benchmarks/compare_policies.py --env SECR-Bend-v0 --model
-runs/SECR-Bend-v0_ppo_s0/best_model.zip --episodes 100 --seed 1000``.
+runs/SECR-Bend-v0_ppo_s0/best_model.zip --episodes 100 --seed 1000``; for the grasp, per
+object: ``--env SECR-Grasp-v0 --model shipped --objects all``. ``--model`` takes an SB3
+checkpoint (.zip), a policy file (.npz) or ``shipped``.
 """
 
 from __future__ import annotations
@@ -27,28 +29,30 @@ from secr_env.training.evaluation import wilson_interval
 
 
 def _trained_actor(model_path: str, env_id: str):
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    """``(obs, env) -> action`` of an SB3 checkpoint (.zip), a policy file (.npz) or
+    ``shipped`` (the policy the package ships for ``env_id``)."""
+    from pathlib import Path
 
-    from secr_env.training.checkpoints import load_model, vecnormalize_path_for
+    from secr_env.policies.trained import MlpActor, shipped_path
+    from secr_env.training.evaluation import _sb3_actor
 
-    model = load_model(model_path)
-    vn = vecnormalize_path_for(model_path)
-    norm = None
-    if vn is not None:
-        # Only the observation statistics are needed; a throw-away env satisfies the loader.
-        dummy = DummyVecEnv([lambda: gym.make(env_id)])
-        norm = VecNormalize.load(str(vn), dummy)
-        norm.training = False
-
-    def act(obs: np.ndarray, env: gym.Env) -> np.ndarray:
-        o = norm.normalize_obs(obs[None]) if norm is not None else obs[None]
-        return model.predict(o, deterministic=True)[0][0]
-
-    return act
+    path = shipped_path(env_id) if model_path == "shipped" else Path(model_path)
+    if path.suffix == ".npz":
+        actor = MlpActor.load(path)
+        return lambda obs, env: actor.act(obs)
+    act = _sb3_actor(path, None, "cpu", True)
+    return lambda obs, env: act(obs)
 
 
-def run(env_id: str, policy: str, episodes: int, seed: int, model: str | None) -> dict:
-    env = gym.make(env_id)
+def run(
+    env_id: str,
+    policy: str,
+    episodes: int,
+    seed: int,
+    model: str | None,
+    env_kwargs: dict | None = None,
+) -> dict:
+    env = gym.make(env_id, **(env_kwargs or {}))
     rng = np.random.default_rng(seed)
     actor = _trained_actor(model, env_id) if policy == "trained" else None
     successes, returns, tip_errors = [], [], []
@@ -76,6 +80,7 @@ def run(env_id: str, policy: str, episodes: int, seed: int, model: str | None) -
     lo, hi = wilson_interval(k, episodes)
     out = {
         "env": env_id,
+        "env_kwargs": env_kwargs or {},
         "policy": policy,
         "episodes": episodes,
         "success_rate": k / episodes,
@@ -93,18 +98,38 @@ def main() -> None:
     parser.add_argument("--model")
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=1000)
+    parser.add_argument(
+        "--objects",
+        default="random",
+        help="Grasp ids: comma-separated objects to evaluate one by one, 'all' for the four "
+        "objects, or 'random' (default: the env's random object per episode)",
+    )
     parser.add_argument("--json")
     args = parser.parse_args()
     policies = ["random"] + (["scripted"] if "Grasp" in args.env else [])
     policies += ["trained"] if args.model else []
-    rows = [run(args.env, p, args.episodes, args.seed, args.model) for p in policies]
-    print("| policy | success | 95 % CI | mean return | median tip error (mm) |")
-    print("|---|---:|---|---:|---:|")
+    if "Grasp" in args.env and args.objects != "random":
+        from secr_env.tasks.grasp import OBJECTS
+
+        objs = list(OBJECTS) if args.objects == "all" else args.objects.split(",")
+        settings = [{"object": o} for o in objs]
+    else:
+        settings = [{}]
+    rows = [
+        run(args.env, p, args.episodes, args.seed, args.model, kw)
+        for kw in settings
+        for p in policies
+    ]
+    print("| setting | policy | success | 95 % CI | mean return | median tip error (mm) |")
+    print("|---|---|---:|---|---:|---:|")
     for r in rows:
         tip = f"{1e3 * r['median_tip_error_m']:.1f}" if "median_tip_error_m" in r else "-"
+        setting = r["env_kwargs"].get("object", "default")
         print(
-            f"| {r['policy']} | {r['success_rate']:.2f} | [{r['success_ci95'][0]:.2f}, "
-            f"{r['success_ci95'][1]:.2f}] | {r['mean_return']:.1f} | {tip} |"
+            f"| {setting} | {r['policy']} | {r['success_rate']:.2f} | "
+            f"[{r['success_ci95'][0]:.2f}, {r['success_ci95'][1]:.2f}] | "
+            f"{r['mean_return']:.1f} | {tip} |",
+            flush=True,
         )
     if args.json:
         write_text_atomic(args.json, json.dumps(rows, indent=2) + "\n")

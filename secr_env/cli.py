@@ -81,6 +81,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         height=args.height,
         camera=args.camera,
         progress=not args.no_progress,
+        policy=args.policy,
     )
     print(json.dumps(metrics, indent=2))
     return 0
@@ -111,6 +112,12 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--variant", choices=["secr", "ccecr"], default="secr")
     d.add_argument("--object", choices=OBJECTS, default="cylinder", help="grasp demo object")
     d.add_argument("--seed", type=int, default=0)
+    d.add_argument(
+        "--policy",
+        choices=["scripted", "trained"],
+        default="scripted",
+        help="scripted command profile, or the trained policy shipped with the package",
+    )
     d.add_argument("--video", help="MP4 file to write (needs MUJOCO_GL=egl headless)")
     d.add_argument("--json", help="file to write the metrics to")
     d.add_argument("--width", type=int, default=480)

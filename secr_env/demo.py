@@ -22,6 +22,7 @@ from secr_env.policies.scripted import (
 )
 
 DEMOS = ("curl", "uncurl", "contract-bend", "grasp")
+POLICY_KINDS = ("scripted", "trained")
 # (environment task, episode steps at 50 Hz)
 _DEMO_ENV = {
     "curl": ("Bend", 150),
@@ -89,18 +90,30 @@ def run_demo(
     height: int = 480,
     camera: str = "side_view",
     progress: bool = True,
+    policy: str = "scripted",
 ) -> dict[str, Any]:
-    """Run one scripted episode; optionally write an MP4 and a JSON of the metrics.
+    """Run one episode; optionally write an MP4 and a JSON of the metrics.
 
+    ``policy``: ``"scripted"`` (open-loop command profile) or ``"trained"`` (the policy shipped
+    with the package for the demo's env id, see :mod:`secr_env.policies.trained`; only the
+    SECR grasp has one).
     Returns the metrics: success, final length (m), tip position (m), robot-object contacts,
     total bend (deg), simulated and wall time (s), steps and frames written.
     """
-    env, policy, steps = make_demo(
+    if policy not in POLICY_KINDS:
+        raise ValueError(f"invalid policy={policy!r}: allowed {list(POLICY_KINDS)}")
+    actor = None
+    if policy == "trained":
+        from secr_env.policies.trained import load_shipped
+
+        task, _ = _DEMO_ENV.get(demo, ("", 0))
+        actor = load_shipped(f"{_PREFIX.get(variant, variant)}-{task}-v0")
+    env, script, steps = make_demo(
         demo, variant, obj, render=video is not None, width=width, height=height, camera=camera
     )
     u = env.unwrapped
     t0 = time.perf_counter()
-    env.reset(seed=seed)
+    obs, _ = env.reset(seed=seed)
     frames = 0
     info: dict[str, Any] = {}
     with contextlib.ExitStack() as stack:
@@ -109,7 +122,8 @@ def run_demo(
         )
         bar = stack.enter_context(_progress(steps, f"{demo} ({variant})", enabled=progress))
         for _ in range(steps):
-            _, _, terminated, truncated, info = env.step(policy.act(u.data.time))
+            action = actor.act(obs) if actor is not None else script.act(u.data.time)
+            obs, _, terminated, truncated, info = env.step(action)
             if writer is not None:
                 writer.append_data(env.render())
                 frames += 1
@@ -121,6 +135,7 @@ def run_demo(
         "demo": demo,
         "variant": variant,
         "object": obj if demo == "grasp" else None,
+        "policy": policy,
         "seed": seed,
         "success": _success(demo, env, info, total_bend),
         "final_length_m": float(info["length"]),

@@ -187,6 +187,17 @@ def test_invalid_robot_kwargs_raise():
     assert e.unwrapped.metadata["render_fps"] == 100
 
 
+def test_control_rate_is_kept_when_the_timestep_changes():
+    e = gym.make("SECR-Bend-v0", robot={"timestep_s": 0.004})
+    assert e.unwrapped.sim.frame_skip == 5
+    assert e.unwrapped.sim.control_dt == pytest.approx(0.02)
+    assert gym.make("SECR-Bend-v0", control_dt_s=0.04).unwrapped.sim.frame_skip == 20
+    with pytest.raises(ValueError, match="control_dt_s"):
+        gym.make("SECR-Bend-v0", robot={"timestep_s": 0.003})
+    with pytest.raises(ValueError, match="control_dt_s"):
+        gym.make("SECR-Bend-v0", control_dt_s=-0.02)
+
+
 def test_rgb_and_depth_frames():
     e = gym.make("SECR-Bend-v0", render_mode="rgb_array", width=160, height=128)
     e.reset(seed=0)

@@ -17,7 +17,7 @@ from gymnasium import spaces
 
 from secr_env._checks import check_real
 from secr_env.model.params import RobotParams, preset
-from secr_env.sim.simulation import SceneHook, Simulation
+from secr_env.sim.simulation import SceneHook, Simulation, frame_skip_for
 
 # Observation bounds (finite, so the Box is bounded): rates are clipped to these.
 _MAX_RATE_RAD_S = 50.0
@@ -31,7 +31,11 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
     Args:
         variant: robot preset (``"secr"``, ``"ccecr"``, ``"ccecr_full"``).
         robot: overrides of :class:`~secr_env.model.params.RobotParams` fields.
-        frame_skip: physics steps per environment step.
+        frame_skip: physics steps per environment step; default ``control_dt_s / timestep``
+            (10 at the presets' 2 ms), so that a faster timestep keeps the 50 Hz control rate
+            and the episode's duration.
+        control_dt_s: control period (s) used when ``frame_skip`` is not given; it must be a
+            whole number of timesteps.
         render_mode: ``"rgb_array"``, ``"depth_array"`` or ``"human"``.
         width, height: frame size in pixels.
         camera_name: a camera of the scene (``side_view``, ``front_view``,
@@ -44,13 +48,14 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self,
         variant: str = "secr",
         robot: dict[str, Any] | None = None,
-        frame_skip: int = 10,
+        frame_skip: int | None = None,
         render_mode: str | None = None,
         width: int = 480,
         height: int = 480,
         camera_name: str = "side_view",
         scene_hook: SceneHook | None = None,
         scene: str = "scene.xml",
+        control_dt_s: float = 0.02,
     ) -> None:
         if robot is not None and not isinstance(robot, dict):
             raise ValueError(f"invalid robot={robot!r}: allowed a dict of RobotParams fields")
@@ -58,6 +63,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             "variant": variant,
             "robot": dict(robot or {}),
             "frame_skip": frame_skip,
+            "control_dt_s": control_dt_s,
             "render_mode": render_mode,
             "width": width,
             "height": height,
@@ -69,6 +75,8 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                 f"{self.metadata['render_modes']} or None"
             )
         self.params: RobotParams = preset(variant, **(robot or {}))
+        if frame_skip is None:
+            frame_skip = frame_skip_for(control_dt_s, self.params.timestep_s)
         self.sim = Simulation(
             self.params, frame_skip=frame_skip, scene_hook=scene_hook, scene=scene
         )

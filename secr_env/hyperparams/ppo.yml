@@ -23,7 +23,15 @@ SECR-Bend-v0: {}
 CCECR-Bend-v0: {}
 SECR-Contract-v0: {}
 CCECR-Contract-v0: {}
+# Grasp: the wrap chosen in the first 2 s pays off in the hold phase 3-5 s later, hence the
+# longer horizon (gamma 0.995, 1024-step rollouts); a smaller net keeps the shipped policy small.
 SECR-Grasp-v0:
   n_timesteps: 3000000
+  n_steps: 1024
+  gamma: 0.995
+  policy_kwargs:
+    net_arch: {pi: [128, 128], vf: [128, 128]}
+    activation_fn: Tanh
+    log_std_init: -0.5
 CCECR-Grasp-v0:
   n_timesteps: 3000000

@@ -14,12 +14,26 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
+from secr_env._checks import check_real
 from secr_env.model.generator import build_scene_spec
 from secr_env.model.params import RobotParams
 from secr_env.sim.robot import RobotIndex
 from secr_env.sim.warnings import install_mujoco_warning_handler
 
 SceneHook = Callable[[mujoco.MjSpec], None]
+
+
+def frame_skip_for(control_dt_s: float, timestep_s: float) -> int:
+    """Physics steps per control step; ValueError unless ``control_dt_s`` (s) is a whole
+    number (>= 1) of ``timestep_s`` (s)."""
+    check_real("control_dt_s", control_dt_s, 0.0, 1.0, lo_open=True, unit="s")
+    n = int(round(control_dt_s / timestep_s))
+    if n < 1 or abs(n * timestep_s - control_dt_s) > 1e-9 * max(1.0, control_dt_s):
+        raise ValueError(
+            f"invalid control_dt_s={control_dt_s!r}: allowed a whole multiple (>= 1) of the "
+            f"timestep {timestep_s} s"
+        )
+    return n
 
 
 class Simulation:

@@ -38,9 +38,9 @@ def reachable_workspace(params: RobotParams, mode: str) -> Workspace:
     for half of the samples and pulls both contraction servos, so that every target needs
     contraction.
     """
-    from secr_env.sim.simulation import Simulation
+    from secr_env.sim.simulation import Simulation, frame_skip_for
 
-    sim = Simulation(params, frame_skip=10)
+    sim = Simulation(params, frame_skip=frame_skip_for(0.02, params.timestep_s))
     rng = np.random.default_rng(12345)
     n = _N_WORKSPACE_SAMPLES
     if mode == "bend":

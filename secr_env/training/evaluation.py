@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -46,77 +47,77 @@ def evaluate(
     deterministic: bool = True,
     device: str = "cpu",
 ) -> dict[str, Any]:
-    """Run ``episodes`` episodes of a saved model (deterministic actions by default).
+    """Run ``episodes`` episodes of a saved policy, episode ``i`` reset with seed ``seed + i``.
 
-    ``env_id``/``env_kwargs`` default to those in the run's ``config.json`` next to the model;
-    ``algo`` is read from the checkpoint. VecNormalize statistics next to the model are applied
-    (frozen). ``video``: an MP4 of all episodes (needs imageio, ``secr-env[video]``).
+    ``model_path``: an SB3 checkpoint (``.zip``; VecNormalize statistics next to it are applied,
+    frozen; ``algo`` is read from it), a NumPy policy file (``.npz``, see
+    :mod:`secr_env.policies.trained`), or ``"shipped"`` for the policy shipped for ``env_id``.
+    ``env_id``/``env_kwargs`` default to those in the run's ``config.json`` next to the model
+    (or the policy file's metadata). Actions are deterministic by default. ``video``: an MP4
+    of all episodes (needs imageio, ``secr-env[video]``).
     Returns ``success_rate``, ``success_ci95`` (Wilson), ``successes``, ``episodes``,
-    ``mean_return``, ``std_return``, ``mean_length``, ``std_length``, ``returns``, ``lengths``.
+    ``mean_return``, ``std_return``, ``mean_length``, ``std_length``, ``returns``, ``lengths``,
+    ``objects`` (grasp ids: the object of each episode).
     """
     os.environ.setdefault("MUJOCO_GL", "egl")
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    import gymnasium as gym
 
-    from secr_env.training.checkpoints import load_model, vecnormalize_path_for
-    from secr_env.training.envs import EnvFactory
+    import secr_env  # noqa: F401 - registers the ids
+    from secr_env.policies.trained import MlpActor, shipped_path
 
-    path = Path(model_path)
-    cfg = _run_config(path)
-    env_id = env_id or cfg.get("args", {}).get("env")
-    if not env_id:
-        raise ValueError(f"no env id given and no config.json next to {path}")
-    if env_kwargs is None:
-        env_kwargs = dict(cfg.get("args", {}).get("env_kwargs") or {})
     if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
-    model = load_model(path, algo, device=device)
+        raise ValueError(f"invalid episodes={episodes}: allowed >= 1")
+    if str(model_path) == "shipped":
+        if not env_id:
+            raise ValueError("model 'shipped' needs an env id (--env)")
+        model_path = shipped_path(env_id)
+    path = Path(model_path)
+    if path.suffix == ".npz":
+        actor = MlpActor.load(path)
+        env_id = env_id or actor.metadata.get("env_id")
+        if env_kwargs is None:
+            env_kwargs = dict(actor.metadata.get("env_kwargs") or {})
+
+        def act(obs: np.ndarray) -> np.ndarray:
+            return actor.act(obs)
+
+    else:
+        act = _sb3_actor(path, algo, device, deterministic)
+        cfg = _run_config(path)
+        env_id = env_id or cfg.get("args", {}).get("env")
+        if env_kwargs is None:
+            env_kwargs = dict(cfg.get("args", {}).get("env_kwargs") or {})
+    if not env_id:
+        raise ValueError(f"no env id given and none recorded with {path}")
     make_kw = {"render_mode": "rgb_array"} if video else {}
-    base = DummyVecEnv([EnvFactory(env_id, env_kwargs, **make_kw)])
-    venv = base
-    vn_path = vecnormalize_path_for(path)
-    if vn_path is not None:
-        venv = VecNormalize.load(str(vn_path), venv)
-        venv.training = False
-        venv.norm_reward = False
+    env = gym.make(env_id, **env_kwargs, **make_kw)
     returns: list[float] = []
     lengths: list[int] = []
     successes: list[bool] = []
-    writer_cm = None
-    try:
+    objects: list[str] = []
+    with contextlib.ExitStack() as stack:
+        stack.callback(env.close)
         writer = None
         if video:
             from secr_env.demo import _video_writer
 
-            fps = int(base.envs[0].metadata.get("render_fps", 50))
-            writer_cm = _video_writer(video, fps)
-            writer = writer_cm.__enter__()
-        venv.seed(seed)
-        obs = venv.reset()
-        ep_ret, ep_len = 0.0, 0
-        while len(returns) < episodes:
-            if writer is not None:
-                writer.append_data(base.envs[0].render())
-            action, _ = model.predict(obs, deterministic=deterministic)
-            obs, reward, done, info = venv.step(action)
-            raw = info[0].get("episode")
-            ep_ret += float(venv.get_original_reward()[0] if vn_path else reward[0])
-            ep_len += 1
-            if done[0]:
-                if raw is not None:  # Monitor's unnormalised numbers
-                    ep_ret, ep_len = float(raw["r"]), int(raw["l"])
-                returns.append(ep_ret)
-                lengths.append(ep_len)
-                successes.append(bool(info[0].get("is_success", False)))
-                ep_ret, ep_len = 0.0, 0
-        if writer_cm is not None:
-            writer_cm.__exit__(None, None, None)
-            writer_cm = None
-    except BaseException as exc:
-        if writer_cm is not None:
-            writer_cm.__exit__(type(exc), exc, exc.__traceback__)
-        raise
-    finally:
-        venv.close()
+            fps = int(env.metadata.get("render_fps", 50))
+            writer = stack.enter_context(_video_writer(video, fps))
+        for i in range(episodes):
+            obs, info = env.reset(seed=seed + i)
+            done, ret, length = False, 0.0, 0
+            while not done:
+                if writer is not None:
+                    writer.append_data(env.render())
+                obs, reward, terminated, truncated, info = env.step(act(obs))
+                ret += float(reward)
+                length += 1
+                done = terminated or truncated
+            returns.append(ret)
+            lengths.append(length)
+            successes.append(bool(info.get("is_success", False)))
+            if "object" in info:
+                objects.append(str(info["object"]))
     k = int(sum(successes))
     lo, hi = wilson_interval(k, episodes)
     return {
@@ -133,8 +134,33 @@ def evaluate(
         "std_length": float(np.std(lengths)),
         "returns": returns,
         "lengths": lengths,
+        "objects": objects,
         "video": str(video) if video else None,
     }
+
+
+def _sb3_actor(path: Path, algo: str | None, device: str, deterministic: bool):
+    """``obs -> action`` of an SB3 checkpoint, with its frozen VecNormalize statistics."""
+    import pickle
+
+    from secr_env.training.checkpoints import load_model, vecnormalize_path_for
+
+    model = load_model(path, algo, device=device)
+    vn_path = vecnormalize_path_for(path)
+    vn = None
+    if vn_path is not None:
+        # Only normalize_obs is needed, which does not touch the pickled venv.
+        with open(vn_path, "rb") as f:
+            vn = pickle.load(f)  # noqa: S301 - our own training output
+        vn.training = False
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        o = obs[None]
+        if vn is not None and vn.norm_obs:
+            o = vn.normalize_obs(o)
+        return model.predict(o, deterministic=deterministic)[0][0]
+
+    return act
 
 
 def format_report(r: dict[str, Any]) -> str:

@@ -1,0 +1,137 @@
+"""NumPy policy files: format, validation, export from SB3, and the shipped grasp policy."""
+
+from __future__ import annotations
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import secr_env  # noqa: F401
+from secr_env.policies.trained import SHIPPED, MlpActor, load_shipped, shipped_path
+
+
+def _actor(**over) -> MlpActor:
+    rng = np.random.default_rng(0)
+    kw = dict(
+        weights=(rng.normal(size=(8, 5)), rng.normal(size=(3, 8))),
+        biases=(rng.normal(size=8), rng.normal(size=3)),
+        activation="tanh",
+        squash=False,
+        obs_mean=rng.normal(size=5),
+        obs_var=rng.uniform(0.5, 2.0, size=5),
+        clip_obs=10.0,
+        epsilon=1e-8,
+        action_low=-np.ones(3),
+        action_high=np.ones(3),
+        metadata={"env_id": "X"},
+    )
+    kw.update(over)
+    return MlpActor(**kw)
+
+
+def test_act_matches_hand_computation_and_clips():
+    a = _actor()
+    obs = np.arange(5.0)
+    z = (obs - a.obs_mean) / np.sqrt(a.obs_var + a.epsilon)
+    expected = np.clip(a.weights[1] @ np.tanh(a.weights[0] @ z + a.biases[0]) + a.biases[1], -1, 1)
+    np.testing.assert_allclose(a.act(obs), expected, rtol=1e-6)
+    assert a.act(obs).dtype == np.float32
+    assert a.act(np.stack([obs, obs])).shape == (2, 3)
+
+
+def test_squashed_actor_stays_inside_the_bounds():
+    a = _actor(squash=True, action_low=np.array([-1.0, 0.0, 2.0]), action_high=np.array([1, 1, 4.0]))
+    acts = a.act(np.random.default_rng(1).normal(scale=100, size=(50, 5)))
+    assert np.all(acts >= a.action_low - 1e-6) and np.all(acts <= a.action_high + 1e-6)
+
+
+@pytest.mark.parametrize(
+    "over, match",
+    [
+        ({"activation": "gelu"}, "activation"),
+        ({"biases": (np.zeros(7), np.zeros(3))}, "layer 0"),
+        ({"action_low": -np.ones(2), "action_high": np.ones(2)}, "action dimension"),
+    ],
+)
+def test_invalid_actor_raises(over, match):
+    with pytest.raises(ValueError, match=match):
+        _actor(**over)
+
+
+def test_bad_observations_raise():
+    a = _actor()
+    with pytest.raises(ValueError, match="obs shape"):
+        a.act(np.zeros(4))
+    with pytest.raises(ValueError, match="NaN"):
+        a.act(np.array([0, 0, np.nan, 0, 0]))
+
+
+def test_file_round_trip_and_corrupt_files(tmp_path):
+    a = _actor()
+    path = tmp_path / "p.npz"
+    np.savez_compressed(path, **a.arrays())
+    b = MlpActor.load(path)
+    obs = np.linspace(-1, 1, 5)
+    np.testing.assert_array_equal(a.act(obs), b.act(obs))
+    assert b.metadata == {"env_id": "X"}
+    truncated = tmp_path / "t.npz"
+    truncated.write_bytes(path.read_bytes()[: len(path.read_bytes()) // 2])
+    with pytest.raises(ValueError, match="not a valid secr-env policy file"):
+        MlpActor.load(truncated)
+    with pytest.raises(FileNotFoundError):
+        MlpActor.load(tmp_path / "missing.npz")
+    with pytest.raises(ValueError, match="env_id"):
+        shipped_path("CCECR-Bend-v0")
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_export_matches_sb3_predict(tmp_path, algo):
+    """The exported actor reproduces SB3's deterministic ``predict`` to float32 precision
+    (1e-5: torch computes in float32, the actor in float64)."""
+    pytest.importorskip("stable_baselines3")
+    import torch
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from secr_env.training.checkpoints import algo_class
+    from secr_env.training.export import export_policy
+
+    torch.manual_seed(0)
+    venv = VecNormalize(DummyVecEnv([lambda: gym.make("SECR-Bend-v0", max_episode_steps=20)]))
+    kw = {"policy_kwargs": {"net_arch": [16, 16]}}
+    if algo != "ppo":
+        kw["buffer_size"] = 100
+    model = algo_class(algo)("MlpPolicy", venv, seed=0, **kw)
+    obs = venv.reset()
+    for _ in range(30):  # gather some VecNormalize statistics
+        obs, *_ = venv.step(np.array([venv.action_space.sample()]))
+    # Perturb the weights away from their (partly zero) initialisation.
+    with torch.no_grad():
+        for p in model.policy.parameters():
+            p.add_(0.3 * torch.randn_like(p))
+    model.save(tmp_path / "m.zip")
+    venv.save(tmp_path / "vecnormalize.pkl")
+    actor = export_policy(tmp_path / "m.zip", tmp_path / "m.npz", {"env_id": "SECR-Bend-v0"})
+    assert MlpActor.load(tmp_path / "m.npz").metadata["algo"] == algo
+    env = gym.make("SECR-Bend-v0")
+    raw, _ = env.reset(seed=3)
+    venv.training = False
+    for _ in range(10):
+        expected = model.predict(venv.normalize_obs(raw[None]), deterministic=True)[0][0]
+        np.testing.assert_allclose(actor.act(raw), expected, atol=1e-5)
+        raw, *_ = env.step(expected)
+    with pytest.raises(ValueError, match=".npz"):
+        export_policy(tmp_path / "m.zip", tmp_path / "m.zip")
+
+
+# --- the shipped grasp policy ---------------------------------------------------------------
+def test_shipped_policies_fit_their_env():
+    for env_id in SHIPPED:
+        actor = load_shipped(env_id)
+        env = gym.make(env_id)
+        assert actor.obs_dim == env.observation_space.shape[0]
+        assert actor.act_dim == env.action_space.shape[0]
+        assert shipped_path(env_id).stat().st_size < 2_000_000
+        assert actor.metadata["env_id"] == env_id
+        json.dumps(actor.metadata)
