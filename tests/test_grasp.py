@@ -117,3 +117,24 @@ def test_curl_uncurl_and_contract_bend_policies(variant):
         p.max_contraction_m()[: p.contraction_end_disk()]
     )
     assert np.degrees(u.idx.rolling_angles(u.data)[:, -1].sum()) > 90.0
+
+
+def test_object_observation_ignores_the_robot():
+    """``observation="object"``: 12 values that no robot motion changes before release."""
+    from gymnasium.utils.env_checker import check_env
+
+    envs = [gym.make("SECR-Grasp-v0", observation="object") for _ in range(2)]
+    check_env(envs[0].unwrapped, skip_render_check=True)
+    o0, _ = envs[0].reset(seed=4)
+    o1, _ = envs[1].reset(seed=4)
+    assert o0.shape == (12,) and envs[0].observation_space.contains(o0)
+    np.testing.assert_array_equal(o0, o1)
+    for _ in range(40):  # curl one, keep the other straight
+        a = envs[0].step(np.array([0.5, -1, -1], np.float32))[0]
+        b = envs[1].step(np.array([-1, -1, -1], np.float32))[0]
+        np.testing.assert_array_equal(a, b)
+    assert a[-1] == pytest.approx(41 * 0.02 / 5.0, abs=1e-6)  # fraction of the episode
+    full = gym.make("SECR-Grasp-v0")
+    assert full.observation_space.shape[0] > 12
+    with pytest.raises(ValueError, match="observation"):
+        gym.make("SECR-Grasp-v0", observation="pixels")

@@ -40,6 +40,7 @@ NOMINAL_POS_M: dict[str, dict[str, tuple[float, float, float]]] = {
 }
 HELD_MAX_DROP_M = 0.03
 _MAX_CONTACTS = 20
+OBSERVATIONS = ("full", "object")
 
 
 class GraspEnv(RollingDiskEnv):
@@ -61,10 +62,18 @@ class GraspEnv(RollingDiskEnv):
     As :class:`~secr_env.envs.reach.BendEnv`.
 
     ## Observation Space
-    The robot state of :class:`~secr_env.envs.reach.BendEnv`, then: object position (m) and
-    quaternion, object linear velocity (m/s), object half extents (m), object type (one-hot,
-    4), number of robot-object contacts (/ 20), total normal contact force (N), phase (0 grasp,
-    1 hold) and the fraction of the episode elapsed.
+    ``observation="full"`` (default): the robot state of :class:`~secr_env.envs.reach.BendEnv`,
+    then: object position (m) and quaternion, object linear velocity (m/s), object half extents
+    (m), object type (one-hot, 4), number of robot-object contacts (/ 20), total normal contact
+    force (N), phase (0 grasp, 1 hold) and the fraction of the episode elapsed.
+
+    ``observation="object"`` (12 values): the object's position at reset (m), half extents (m)
+    and type (one-hot, 4), the phase and the fraction of the episode elapsed; nothing that the
+    robot's motion changes. A policy on it is a learned feed-forward grasp conditioned on the
+    object. This exists because in this surrogate a wrap does not survive servo jitter: scripted
+    commands plus noise of std 0.03 (1.5 % of the range) per step held 0 of 12 objects (0.75
+    without noise) - the jittering arm creeps off the clamped object - and a policy fed back
+    the arm's vibrating state jitters its commands in just that way.
 
     ## Rewards
     ``contact = w_contact * min(contacts, 20) / 20`` (wrap the object);
@@ -90,9 +99,13 @@ class GraspEnv(RollingDiskEnv):
         w_held: float = 1.0,
         w_control: float = 0.01,
         robot: dict[str, Any] | None = None,
+        observation: str = "full",
         **kwargs: Any,
     ) -> None:
         check_choice("object", object, (*OBJECTS, "random"))
+        check_choice("observation", observation, OBSERVATIONS)
+        self.observation_mode = observation
+        self._start_pos = np.zeros(3)
         for name, v in (("grasp_time_s", grasp_time_s), ("hold_time_s", hold_time_s)):
             check_real(name, v, 0.0, math.inf, hi_open=True, unit="s")
         self._set_weights(contact=w_contact, drop=w_drop, held=w_held, control=w_control)
@@ -121,6 +134,7 @@ class GraspEnv(RollingDiskEnv):
             "randomize": self.randomize,
             "grasp_time_s": self.grasp_time_s,
             "hold_time_s": self.hold_time_s,
+            "observation": self.observation_mode,
         }
 
     # --- task ------------------------------------------------------------------------------
@@ -142,6 +156,7 @@ class GraspEnv(RollingDiskEnv):
         self.released = False
         self.held_since_release = True
         self.release_z = float(pos[2])
+        self._start_pos = pos.copy()
         self._contact_cache = None
 
     def _contacts(self) -> tuple[int, float, bool]:
@@ -202,7 +217,22 @@ class GraspEnv(RollingDiskEnv):
         success = self.released and self.held_since_release
         return terms, success, lost
 
+    def _robot_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        if self.observation_mode == "object":
+            return np.zeros(0), np.zeros(0)
+        return super()._robot_obs_bounds()
+
+    def _robot_obs(self) -> np.ndarray:
+        if self.observation_mode == "object":
+            return np.zeros(0)
+        return super()._robot_obs()
+
     def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        if self.observation_mode == "object":
+            hi = np.concatenate([np.full(3, 1.0), np.full(3, 0.2), np.ones(4), [1.0, 1.0]])
+            lo = -hi
+            lo[3:] = 0.0
+            return lo, hi
         hi = np.concatenate(
             [
                 np.full(3, 1.0),
@@ -219,10 +249,19 @@ class GraspEnv(RollingDiskEnv):
 
     def _task_obs(self) -> np.ndarray:
         h = self.objects[self.active]
-        n, force, _ = self._contacts()
         one_hot = np.zeros(len(OBJECTS))
         one_hot[OBJECTS.index(self.active)] = 1.0
         episode = self.grasp_time_s + self.hold_time_s
+        if self.observation_mode == "object":
+            return np.concatenate(
+                [
+                    self._start_pos,
+                    object_half_extents(self.model, h),
+                    one_hot,
+                    [float(self.released), min(self.data.time / episode, 1.0)],
+                ]
+            )
+        n, force, _ = self._contacts()
         return np.concatenate(
             [
                 self.data.xpos[h.body],
@@ -257,6 +296,7 @@ class GraspEnv(RollingDiskEnv):
             "released": self.released,
             "held": self.held_since_release,
             "release_z": self.release_z,
+            "start_pos": self._start_pos.copy(),
             "size": self.model.geom_size[h.geom].copy(),
             "mass": float(self.model.body_mass[h.body]),
             "inertia": self.model.body_inertia[h.body].copy(),
@@ -278,3 +318,4 @@ class GraspEnv(RollingDiskEnv):
         self.model.geom_rbound[h.geom] = state["rbound"]
         self.released, self.held_since_release = state["released"], state["held"]
         self.release_z = state["release_z"]
+        self._start_pos = np.array(state["start_pos"])

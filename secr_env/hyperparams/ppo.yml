@@ -23,15 +23,25 @@ SECR-Bend-v0: {}
 CCECR-Bend-v0: {}
 SECR-Contract-v0: {}
 CCECR-Contract-v0: {}
-# Grasp: the wrap chosen in the first 2 s pays off in the hold phase 3-5 s later, hence the
-# longer horizon (gamma 0.995, 1024-step rollouts); a smaller net keeps the shipped policy small.
+# Grasp (trained with env kwargs {"observation": "object"}, see GraspEnv): the wrap chosen in
+# the first 2 s pays off in the hold phase 3-5 s later, hence the longer horizon (gamma 0.995,
+# 1024-step rollouts). A wrap survives a constant offset of the commands but not per-step noise
+# (std 0.03 already loses it), so exploration is state-dependent (gSDE) with the noise matrix
+# drawn once per rollout (sde_sample_freq -1): each episode explores a smooth perturbed
+# profile. Rewards stay unnormalised so that a scripted warm start (--pretrain-scripted) can
+# fit the value function to its returns; the small learning rate keeps the warm start.
 SECR-Grasp-v0:
-  n_timesteps: 3000000
+  n_timesteps: 2000000
   n_steps: 1024
   gamma: 0.995
+  learning_rate: 1.0e-4
+  use_sde: true
+  sde_sample_freq: -1
+  normalize: {norm_obs: true, norm_reward: false}
   policy_kwargs:
     net_arch: {pi: [128, 128], vf: [128, 128]}
     activation_fn: Tanh
-    log_std_init: -0.5
+    log_std_init: -2.0
+    ortho_init: false
 CCECR-Grasp-v0:
   n_timesteps: 3000000

@@ -20,7 +20,18 @@ SECR-Bend-v0: {}
 CCECR-Bend-v0: {}
 SECR-Contract-v0: {}
 CCECR-Contract-v0: {}
+# Grasp: observations span N (contact force) to mm, so they are normalised (not the reward).
+# On 2 CPU cores the default update (256x256 nets, batch 256, one update per step) runs at
+# ~30 steps/s; 128x128 nets, batch 128 and an update every 2nd step run ~5x faster.
 SECR-Grasp-v0:
   n_timesteps: 1000000
+  buffer_size: 500000
+  learning_starts: 10000
+  batch_size: 128
+  train_freq: 2
+  gradient_steps: 1
+  normalize: {norm_obs: true, norm_reward: false}
+  policy_kwargs:
+    net_arch: [128, 128]
 CCECR-Grasp-v0:
   n_timesteps: 1000000
