@@ -25,8 +25,28 @@ def test_scripted_grasp_holds_every_object(obj):
         env.reset(seed=seed)
         info = _episode(env, GraspPolicy.for_object(obj))
         assert info["is_success"], (obj, seed, info["object_drop"])
-        assert info["released"] and info["object_drop"] < 0.03
+        assert info["released"] and info["object_displacement"] < 0.03
         assert info["time"] == pytest.approx(5.0)
+
+
+def test_an_object_thrown_upwards_is_not_held():
+    """Held means staying within 30 mm of the release point, not merely not falling: an object
+    flung upwards at release (what an early PPO policy learned to do) is lost."""
+    env = gym.make("SECR-Grasp-v0", object="box")
+    env.reset(seed=2)
+    u = env.unwrapped
+    script = GraspPolicy.for_object("box")
+    info: dict = {}
+    while not info.get("released"):
+        _, _, term, trunc, info = env.step(script.act(u.data.time))
+    h = u.objects[u.active]
+    u.data.qvel[h.qvel : h.qvel + 3] = [0.0, 0.0, 5.0]  # m/s, upwards
+    for _ in range(10):
+        _, reward, term, trunc, info = env.step(script.act(u.data.time))
+        if term:
+            break
+    assert term and not info["is_success"]
+    assert info["object_drop"] == 0.0 and info["object_displacement"] >= 0.03
 
 
 def test_without_grasp_the_object_falls():
@@ -133,7 +153,7 @@ def test_object_observation_ignores_the_robot():
         a = envs[0].step(np.array([0.5, -1, -1], np.float32))[0]
         b = envs[1].step(np.array([-1, -1, -1], np.float32))[0]
         np.testing.assert_array_equal(a, b)
-    assert a[-1] == pytest.approx(41 * 0.02 / 5.0, abs=1e-6)  # fraction of the episode
+    assert a[-1] == pytest.approx(40 * 0.02 / 5.0, abs=1e-6)  # fraction of the episode
     full = gym.make("SECR-Grasp-v0")
     assert full.observation_space.shape[0] > 12
     with pytest.raises(ValueError, match="observation"):

@@ -38,7 +38,11 @@ NOMINAL_POS_M: dict[str, dict[str, tuple[float, float, float]]] = {
         "cylinder": (0.045, 0.0, 0.440),
     },
 }
-HELD_MAX_DROP_M = 0.03
+# Held = within this distance (m) of where the support let go, touching nothing but the robot.
+# A distance, not a fall: a fall-only test counted an object that the squeezed arm flung
+# upwards at release (5 m/s, 2 m high) as held, and PPO learned to throw objects.
+HELD_MAX_DISPLACEMENT_M = 0.03
+HELD_MAX_DROP_M = HELD_MAX_DISPLACEMENT_M  # name kept for existing users
 _MAX_CONTACTS = 20
 OBSERVATIONS = ("full", "object")
 
@@ -77,13 +81,14 @@ class GraspEnv(RollingDiskEnv):
 
     ## Rewards
     ``contact = w_contact * min(contacts, 20) / 20`` (wrap the object);
-    ``drop = -w_drop * drop / 0.03 m`` after release (drop = fall since release, >= 0);
+    ``drop = -w_drop * displacement / 0.03 m`` after release (displacement = distance of the
+    object from where it was released);
     ``held = w_held`` per step while held after release; ``control`` as in BendEnv.
 
     ## Episode
     250 steps (5 s). Success (``info["is_success"]``): after release the object has stayed held
     at every step so far; at the last step this is the episode's outcome. Held = touching
-    nothing but the robot and less than 30 mm below the release height. Terminated when the
+    nothing but the robot and less than 30 mm from where it was released. Terminated when the
     object is lost after release; truncated by the time limit or on divergence.
     """
 
@@ -125,6 +130,7 @@ class GraspEnv(RollingDiskEnv):
         self.released = False
         self.held_since_release = True
         self.release_z = 0.0
+        self.release_pos = np.zeros(3)
         variant_key = "secr" if self.params.k < 1.0 else "ccecr"
         self._nominal = NOMINAL_POS_M[variant_key]
 
@@ -156,6 +162,7 @@ class GraspEnv(RollingDiskEnv):
         self.released = False
         self.held_since_release = True
         self.release_z = float(pos[2])
+        self.release_pos = pos.copy()
         self._start_pos = pos.copy()
         self._contact_cache = None
 
@@ -188,6 +195,13 @@ class GraspEnv(RollingDiskEnv):
                 other = True
         return n, force, other
 
+    def _displacement(self) -> float:
+        """Distance (m) of the object from where it was released; 0 before release."""
+        if not self.released:
+            return 0.0
+        pos = self.data.xpos[self.objects[self.active].body]
+        return float(np.linalg.norm(pos - self.release_pos))
+
     def _object_z(self) -> float:
         return float(self.data.xpos[self.objects[self.active].body][2])
 
@@ -199,18 +213,19 @@ class GraspEnv(RollingDiskEnv):
             release_support(self.data, self.objects)
             self.released = True
             self.release_z = self._object_z()
+            self.release_pos = self.data.xpos[self.objects[self.active].body].copy()
         n, _, other = self._contacts()
-        drop = max(0.0, self.release_z - self._object_z()) if self.released else 0.0
-        # Touching nothing else and not falling: over the hold phase a free fall would drop
+        moved = self._displacement()
+        # Touching nothing else and staying put: over the hold phase a free fall would drop
         # metres, so the robot carries it (a momentary gap in the contact list is no loss).
-        held = self.released and not other and drop < HELD_MAX_DROP_M
+        held = self.released and not other and moved < HELD_MAX_DISPLACEMENT_M
         if self.released and not held:
             self.held_since_release = False
-        lost = self.released and (other or drop >= HELD_MAX_DROP_M)
+        lost = self.released and (other or moved >= HELD_MAX_DISPLACEMENT_M)
         w = self._weights
         terms = {
             "contact": w["contact"] * min(n, _MAX_CONTACTS) / _MAX_CONTACTS,
-            "drop": -w["drop"] * drop / HELD_MAX_DROP_M,
+            "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
             "held": w["held"] * float(held),
             "control": self._control_term(),
         }
@@ -287,6 +302,7 @@ class GraspEnv(RollingDiskEnv):
             "contacts": n,
             "contact_force": force,
             "object_drop": max(0.0, self.release_z - self._object_z()) if self.released else 0.0,
+            "object_displacement": self._displacement(),
         }
 
     def _task_state(self) -> Any:
@@ -297,6 +313,7 @@ class GraspEnv(RollingDiskEnv):
             "held": self.held_since_release,
             "release_z": self.release_z,
             "start_pos": self._start_pos.copy(),
+            "release_pos": self.release_pos.copy(),
             "size": self.model.geom_size[h.geom].copy(),
             "mass": float(self.model.body_mass[h.body]),
             "inertia": self.model.body_inertia[h.body].copy(),
@@ -319,3 +336,4 @@ class GraspEnv(RollingDiskEnv):
         self.released, self.held_since_release = state["released"], state["held"]
         self.release_z = state["release_z"]
         self._start_pos = np.array(state["start_pos"])
+        self.release_pos = np.array(state["release_pos"])
