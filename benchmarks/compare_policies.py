@@ -104,6 +104,12 @@ def main() -> None:
         help="Grasp ids: comma-separated objects to evaluate one by one, 'all' for the four "
         "objects, or 'random' (default: the env's random object per episode)",
     )
+    parser.add_argument(
+        "--env-kwargs",
+        type=json.loads,
+        default={},
+        help='JSON merged into every setting, e.g. \'{"observation": "object"}\'',
+    )
     parser.add_argument("--json")
     args = parser.parse_args()
     policies = ["random"] + (["scripted"] if "Grasp" in args.env else [])
@@ -112,9 +118,9 @@ def main() -> None:
         from secr_env.tasks.grasp import OBJECTS
 
         objs = list(OBJECTS) if args.objects == "all" else args.objects.split(",")
-        settings = [{"object": o} for o in objs]
+        settings = [{**args.env_kwargs, "object": o} for o in objs]
     else:
-        settings = [{}]
+        settings = [dict(args.env_kwargs)]
     rows = [
         run(args.env, p, args.episodes, args.seed, args.model, kw)
         for kw in settings

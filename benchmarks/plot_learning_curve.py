@@ -1,6 +1,7 @@
 """Plot evaluation success rate and mean return against timesteps from ``evaluations.npz``.
 
-Run: ``python benchmarks/plot_learning_curve.py RUN_DIR [RUN_DIR ...] -o curve.png``.
+Run: ``python benchmarks/plot_learning_curve.py RUN_DIR [RUN_DIR ...] -o curve.png
+[--labels A B ...] [--title T]``.
 """
 
 from __future__ import annotations
@@ -21,11 +22,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+")
     parser.add_argument("-o", "--output", required=True)
+    parser.add_argument("--labels", nargs="+", help="one legend label per run (default: names)")
+    parser.add_argument("--title", default=None)
     args = parser.parse_args()
+    if args.labels and len(args.labels) != len(args.runs):
+        parser.error("--labels needs one label per run")
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.4), dpi=100)
-    for run in args.runs:
+    for i, run in enumerate(args.runs):
         d = np.load(Path(run) / "evaluations.npz")
-        label = Path(run).name
+        label = args.labels[i] if args.labels else Path(run).name
         ax1.plot(d["timesteps"], d["success_rate"], marker="o", label=label)
         ax2.plot(d["timesteps"], d["mean_reward"], marker="o", label=label)
     ax1.set(xlabel="timesteps", ylabel="evaluation success rate", ylim=(-0.02, 1.02))
@@ -33,6 +38,8 @@ def main() -> None:
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
     ax1.legend(fontsize=8)
+    if args.title:
+        fig.suptitle(args.title, fontsize=10)
     fig.tight_layout()
     with atomic_path(args.output) as tmp:
         fig.savefig(tmp, format="png")

@@ -1,0 +1,110 @@
+"""Smoke tests of the benchmark suite (benchmarks/): tiny sizes, keys and sane numbers only.
+
+Timings are not checked against targets here (the machine is shared and the runs are short);
+the tests check that each benchmark runs, reports positive finite rates, and that the simulator
+comparisons report a tip position. PyElastica is an optional dependency (``.[bench]``): its
+test is skipped when it is not installed.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
+sys.path.insert(0, str(BENCH))
+
+import bench_flexcomp  # noqa: E402
+import bench_pyelastica  # noqa: E402
+import bench_scaling  # noqa: E402
+import run_all  # noqa: E402
+import tendon_job  # noqa: E402
+
+SIM_S = 0.1  # s of the tendon job: enough to exercise every code path
+
+
+def _positive_finite(x: object) -> bool:
+    return isinstance(x, int | float) and math.isfinite(x) and x > 0
+
+
+def _tip_ok(tip: object) -> bool:
+    return (
+        isinstance(tip, list) and len(tip) == 3 and all(math.isfinite(v) for v in tip)  # type: ignore[arg-type]
+    )
+
+
+def test_ours_on_the_tendon_job() -> None:
+    res = tendon_job.run_ours(repeats=1, sim_s=SIM_S)
+    assert _positive_finite(res.steps_per_s) and _positive_finite(res.realtime_factor)
+    assert _tip_ok(res.tip_pos_m)
+    # Hanging tip down from the mount: the tip starts one robot length below it.
+    assert res.tip_pos_m[2] == pytest.approx(0.46 - tendon_job.job_params().length_m(), abs=5e-3)
+
+
+def test_equivalent_rod_matches_the_joints() -> None:
+    eq = tendon_job.equivalent_rod(tendon_job.job_params())
+    # The material law's joint stiffness scales like a solid cone's EI (r^4): one modulus.
+    assert eq["bend_modulus_spread"] < 1e-9
+    assert 1e3 < eq["bend_modulus_pa"] < 1e6
+
+
+def test_flexcomp_reports_rates_and_tip() -> None:
+    res = bench_flexcomp.run(quick=True, repeats=1, sim_s=SIM_S)
+    assert res["status"] == "ok", res
+    theirs = res["theirs"]
+    for key in ("steps_per_s", "realtime_factor", "mj_step_steps_per_s"):
+        assert _positive_finite(theirs[key]), key
+    assert _positive_finite(res["speedup_wall"])
+    assert _tip_ok(theirs["tip_pos_m"]) and _tip_ok(res["ours"]["tip_pos_m"])
+    assert "carries_load" in res and isinstance(bench_flexcomp.table(res), str)
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("elastica") is None, reason="pyelastica not installed (.[bench])"
+)
+def test_pyelastica_reports_rates_and_tip() -> None:
+    res = bench_pyelastica.run(quick=True, repeats=1, sim_s=SIM_S)
+    assert res["status"] == "ok", res
+    assert _positive_finite(res["theirs"]["steps_per_s"])
+    assert _positive_finite(res["speedup_wall"])
+    assert _tip_ok(res["theirs"]["tip_pos_m"])
+    assert res["jit_warmup_s"] >= 0.0
+
+
+def test_pyelastica_missing_is_skipped(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(bench_pyelastica, "available", lambda: (False, "not installed"))
+    res = bench_pyelastica.run(quick=True)
+    assert res["status"] == "skipped" and res["reason"] == "not installed"
+    assert bench_pyelastica.table(res).startswith("skipped")
+
+
+def test_scaling_pieces() -> None:
+    row = bench_scaling.disk_case("ccecr", 5, sim_s=0.02, repeats=1)
+    assert row["status"] == "ok" and _positive_finite(row["steps_per_s"])
+    vec = bench_scaling.vec_rate("SECR-Bend-v0", 1, "sync", steps=10, repeats=1)
+    assert _positive_finite(vec["env_steps_per_s"])
+    mem = bench_scaling.memory("CCECR-Bend-v0", 1)
+    assert math.isfinite(mem["rss_per_env_mb"]) and mem["process_rss_mb"] > 0
+
+
+def test_run_all_writes_report(tmp_path: Path) -> None:
+    rc = run_all.main(
+        ["--out-dir", str(tmp_path), "--quick", "--only", "flexcomp", "--sim-s", str(SIM_S)]
+    )
+    assert rc == 0
+    record = json.loads((tmp_path / "benchmarks.json").read_text(encoding="utf-8"))
+    assert set(record) >= {"environment", "sections", "summary", "total_wall_s", "quick"}
+    sec = record["sections"]["flexcomp"]
+    assert sec["status"] == "ok"
+    assert _positive_finite(sec["result"]["theirs"]["steps_per_s"])
+    assert _tip_ok(sec["result"]["theirs"]["tip_pos_m"])
+    assert _positive_finite(record["summary"]["vs_flexcomp"]["speedup_wall"])
+    md = (tmp_path / "benchmarks.md").read_text(encoding="utf-8")
+    assert "## Summary" in md and "flexcomp" in md
+    # Atomic writes leave no temporary files behind.
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["benchmarks.json", "benchmarks.md"]
