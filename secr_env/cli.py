@@ -130,10 +130,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_validate_parser(sub)
 
-    from secr_env.training.cli import add_evaluate_parser, add_train_parser
+    from secr_env.training.cli import add_evaluate_parser, add_export_parser, add_train_parser
 
     add_train_parser(sub)
     add_evaluate_parser(sub)
+    add_export_parser(sub)
     return parser
 
 

@@ -173,3 +173,39 @@ def test_evaluate_reports_success_rate_with_ci(smoke_run: Path):
     assert 0.0 <= lo <= r["success_rate"] <= hi <= 1.0
     assert r["mean_length"] == 50
     assert np.isfinite(r["mean_return"]) and r["std_return"] >= 0
+
+
+def test_scripted_warm_start_clones_the_grasp(tmp_path):
+    """``--pretrain-scripted``: cloning cuts the actor's squared error against the scripted
+    commands on the demonstration states at least tenfold (3 short episodes, 30 epochs), the
+    run records it, and the warm-started model alone is saved."""
+    hp = tmp_path / "hp.yml"
+    hp.write_text(
+        "default:\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n"
+        "  normalize: {norm_obs: true, norm_reward: false}\n"
+        "  policy_kwargs:\n    net_arch: {pi: [32, 32], vf: [32, 32]}\n"
+    )
+    cfg = TrainConfig(
+        env="SECR-Grasp-v0",
+        timesteps=64,
+        n_envs=1,
+        env_kwargs={"observation": "object", "max_episode_steps": 60},
+        hyperparams=str(hp),
+        log_dir=str(tmp_path / "logs"),
+        progress=False,
+        pretrain_episodes=3,
+    )
+    result = train(cfg)
+    record = json.loads((result.run_dir / "pretrain.json").read_text())
+    assert record["episodes"] == 3 and record["samples"] == 3 * 60
+    assert record["action_mse"] < record["action_mse_before"] / 10
+    assert (result.run_dir / "pretrained_model.zip").is_file()
+
+
+def test_warm_start_arguments_are_checked():
+    from secr_env.training.pretrain import scripted_demonstrations
+
+    with pytest.raises(ValueError, match="env_id"):
+        scripted_demonstrations("SECR-Bend-v0", 2, 0, 0.99)
+    with pytest.raises(ValueError, match="episodes"):
+        scripted_demonstrations("SECR-Grasp-v0", 0, 0, 0.99)

@@ -1,4 +1,11 @@
-"""Versioned environment ids, registered with gymnasium on ``import secr_env``."""
+"""Versioned environment ids, registered with gymnasium on ``import secr_env``.
+
+Each id also has a ``vector_entry_point``: ``gym.make_vec(ID, num_envs=K,
+vectorization_mode="vector_entry_point", backend="cpu" | "warp")`` gives a
+:class:`~secr_env.vector.BatchedVectorEnv` (K worlds per batched physics call). Since gymnasium
+prefers a vector entry point when ``vectorization_mode`` is not given, a plain
+``gym.make_vec(ID, num_envs=K)`` gives it too; ``"sync"`` / ``"async"`` still work.
+"""
 
 from __future__ import annotations
 
@@ -28,5 +35,6 @@ def register_all() -> None:
                 id=env_id,
                 entry_point=entry_point,
                 max_episode_steps=steps,
+                vector_entry_point=f"secr_env.vector.entry:make_{task.lower()}",
                 kwargs={"variant": variant},
             )

@@ -28,8 +28,10 @@ CCECR-Contract-v0: {}
 # 1024-step rollouts). A wrap survives a constant offset of the commands but not per-step noise
 # (std 0.03 already loses it), so exploration is state-dependent (gSDE) with the noise matrix
 # drawn once per rollout (sde_sample_freq -1): each episode explores a smooth perturbed
-# profile. Rewards stay unnormalised so that a scripted warm start (--pretrain-scripted) can
-# fit the value function to its returns; the small learning rate keeps the warm start.
+# profile. gSDE's action noise is exp(log_std) times the norm of the 128 latent features:
+# log_std -2 gave std 0.58, which drops every grasp; -5 gives about 0.03. Rewards stay
+# unnormalised so that a scripted warm start (--pretrain-scripted) can fit the value function
+# to its returns; the small learning rate keeps the warm start.
 SECR-Grasp-v0:
   n_timesteps: 2000000
   n_steps: 1024
@@ -41,7 +43,7 @@ SECR-Grasp-v0:
   policy_kwargs:
     net_arch: {pi: [128, 128], vf: [128, 128]}
     activation_fn: Tanh
-    log_std_init: -2.0
+    log_std_init: -5.0
     ortho_init: false
 CCECR-Grasp-v0:
   n_timesteps: 3000000

@@ -6,7 +6,9 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
+from secr_env.training.envs import VEC_BACKENDS
 from secr_env.training.hyperparams import ALGOS
 
 
@@ -39,6 +41,20 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--torch-threads", type=int, default=1, help="1 (default) for determinism")
+    p.add_argument(
+        "--vec-backend",
+        choices=VEC_BACKENDS,
+        default="none",
+        help="none: one process per env (default); cpu/warp: one batched vector env "
+        "(secr_env.vector; warp needs secr-env[warp])",
+    )
+    p.add_argument(
+        "--pretrain-scripted",
+        type=int,
+        default=0,
+        metavar="EPISODES",
+        help="Grasp ids: warm-start from this many scripted grasp episodes (behaviour cloning)",
+    )
     p.add_argument("-v", "--verbose", type=int, default=0)
 
 
@@ -71,6 +87,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
         torch_threads=args.torch_threads,
         verbose=args.verbose,
+        pretrain_episodes=args.pretrain_scripted,
+        vec_backend=args.vec_backend,
     )
     previous = install_signal_handlers()
     try:
@@ -101,9 +119,13 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     from secr_env.training.evaluation import evaluate, format_report
 
     install_mujoco_warning_handler()
+    model = args.model_flag or args.model
+    if not model or (args.model_flag and args.model and args.model_flag != args.model):
+        print("error: give the model once, as MODEL or --model MODEL", file=sys.stderr)
+        return 2
     try:
         r = evaluate(
-            args.model,
+            model,
             args.env,
             episodes=args.episodes,
             seed=args.seed,
@@ -126,7 +148,11 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``evaluate`` (``set_defaults(func=...)``, the function returns the exit code)."""
     p = subparsers.add_parser("evaluate", help="evaluate a saved policy (success rate, 95% CI)")
-    p.add_argument("model", help="a .zip saved by training")
+    what = (
+        "a .zip saved by training, a .npz policy file, or 'shipped' (the policy shipped for --env)"
+    )
+    p.add_argument("model", nargs="?", help=what)
+    p.add_argument("--model", dest="model_flag", metavar="MODEL", help="same as MODEL")
     p.add_argument("--env", default=None, help="default: from config.json next to the model")
     p.add_argument("--algo", choices=ALGOS, default=None, help="default: read from the model")
     p.add_argument("--episodes", type=int, default=20)
@@ -137,6 +163,56 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--device", choices=("cpu", "auto"), default="cpu")
     p.add_argument("--json", action="store_true", help="print the full report as JSON")
     p.set_defaults(func=_cmd_evaluate)
+    return p
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from secr_env.sim.warnings import install_mujoco_warning_handler
+    from secr_env.training.evaluation import _run_config, evaluate
+    from secr_env.training.export import export_policy
+
+    install_mujoco_warning_handler()
+    cfg = _run_config(Path(args.model)).get("args", {})
+    env_id = args.env or cfg.get("env")
+    env_kwargs = args.env_kwargs if args.env_kwargs is not None else cfg.get("env_kwargs") or {}
+    if not env_id:
+        print("error: no --env given and no config.json next to the model", file=sys.stderr)
+        return 2
+    meta = {"env_id": env_id, "env_kwargs": env_kwargs, "source": Path(args.model).name}
+    try:
+        actor = export_policy(args.model, args.output, meta)
+        if args.test_episodes > 0:
+            # Recorded so that a test can re-run exactly these episodes (see tests).
+            r = evaluate(args.output, env_id, episodes=args.test_episodes, seed=args.test_seed)
+            meta["test_seeds"] = {
+                "seed": args.test_seed,
+                "episodes": args.test_episodes,
+                "success_rate": r["success_rate"],
+                "mean_return": r["mean_return"],
+            }
+            actor = export_policy(args.model, args.output, meta)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps(actor.metadata, indent=2))
+    return 0
+
+
+def add_export_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``export``: an SB3 checkpoint to a NumPy policy file (no torch needed to run)."""
+    p = subparsers.add_parser("export", help="export a trained policy to a NumPy .npz file")
+    p.add_argument("model", help="a .zip saved by training")
+    p.add_argument("output", help="the .npz to write (atomically)")
+    p.add_argument("--env", default=None, help="default: from config.json next to the model")
+    p.add_argument("--env-kwargs", type=_json_dict, default=None)
+    p.add_argument(
+        "--test-episodes",
+        type=int,
+        default=20,
+        help="run this many episodes of the exported policy and record the success rate",
+    )
+    p.add_argument("--test-seed", type=int, default=1000, help="seed of the first test episode")
+    p.set_defaults(func=_cmd_export)
     return p
 
 

@@ -7,6 +7,9 @@ import signal
 from typing import Any
 
 INFO_KEYWORDS = ("is_success",)
+#: ``--vec-backend`` choices: ``none`` = one process per env (SubprocVecEnv / DummyVecEnv);
+#: ``cpu`` / ``warp`` = one BatchedVectorEnv (see :mod:`secr_env.vector`).
+VEC_BACKENDS = ("none", "cpu", "warp")
 
 
 def qualified_id(env_id: str) -> str:
@@ -41,18 +44,38 @@ def make_vec_env(
     n_envs: int,
     seed: int,
     env_kwargs: dict[str, Any] | None = None,
+    vec_backend: str = "none",
     **make_kw: Any,
 ):
-    """SubprocVecEnv (forkserver) for ``n_envs > 1``, else DummyVecEnv; env ``i`` seeded ``seed+i``.
+    """The training VecEnv; env ``i`` seeded ``seed+i``.
 
-    A script that calls this with ``n_envs > 1`` needs an ``if __name__ == "__main__":`` guard.
+    ``vec_backend="none"``: SubprocVecEnv (forkserver) for ``n_envs > 1``, else DummyVecEnv, each
+    env in a Monitor. ``"cpu"`` / ``"warp"``: one :class:`~secr_env.vector.BatchedVectorEnv` of
+    ``n_envs`` worlds in this process, behind :class:`~secr_env.vector.SB3BatchedVecEnv` and a
+    VecMonitor (same episode statistics).
+
+    A script that calls this with ``n_envs > 1`` and ``vec_backend="none"`` needs an
+    ``if __name__ == "__main__":`` guard.
     """
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
 
     if n_envs < 1:
         raise ValueError(f"n_envs must be >= 1, got {n_envs}")
-    fns = [EnvFactory(env_id, env_kwargs, **make_kw) for _ in range(n_envs)]
-    venv = SubprocVecEnv(fns, start_method="forkserver") if n_envs > 1 else DummyVecEnv(fns)
+    if vec_backend not in VEC_BACKENDS:
+        raise ValueError(
+            f"invalid vec_backend={vec_backend!r}: allowed one of {list(VEC_BACKENDS)}"
+        )
+    if vec_backend != "none":
+        from secr_env.vector import BatchedVectorEnv, SB3BatchedVecEnv
+
+        kwargs = {**dict(env_kwargs or {}), **make_kw}
+        batched = BatchedVectorEnv(
+            qualified_id(env_id).split(":", 1)[-1], n_envs, backend=vec_backend, **kwargs
+        )
+        venv = VecMonitor(SB3BatchedVecEnv(batched), info_keywords=INFO_KEYWORDS)
+    else:
+        fns = [EnvFactory(env_id, env_kwargs, **make_kw) for _ in range(n_envs)]
+        venv = SubprocVecEnv(fns, start_method="forkserver") if n_envs > 1 else DummyVecEnv(fns)
     venv.seed(seed)
     venv.action_space.seed(seed)
     return venv

@@ -41,6 +41,9 @@ class TrainConfig:
     progress: bool = True
     torch_threads: int = 1
     verbose: int = 0
+    vec_backend: str = "none"  # "none" (SubprocVecEnv/DummyVecEnv), "cpu" or "warp" (batched)
+    # Grasp ids: scripted episodes for a warm start (behaviour cloning + value targets); 0: none
+    pretrain_episodes: int = 0
 
 
 @dataclasses.dataclass
@@ -50,6 +53,38 @@ class TrainResult:
     num_timesteps: int
     interrupted: bool
     signal: int | None  # the signal that interrupted, if any
+
+
+def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
+    """Behaviour cloning of the scripted grasp before RL (:mod:`secr_env.training.pretrain`);
+    the demonstration seeds (``seed + 20000 ...``) are disjoint from training and evaluation."""
+    import numpy as np
+
+    from secr_env.training.pretrain import pretrain_from_scripted, scripted_demonstrations
+
+    demos = scripted_demonstrations(
+        cfg.env,
+        cfg.pretrain_episodes,
+        cfg.seed + 20_000,
+        float(model.gamma),
+        cfg.env_kwargs,
+        action_noise=0.0,
+    )
+    fit = pretrain_from_scripted(model, demos, seed=cfg.seed)
+    record = {
+        "episodes": cfg.pretrain_episodes,
+        "demo_success_rate": float(np.mean(demos.successes)),
+        "samples": int(len(demos.obs)),
+        **fit,
+    }
+    write_text_atomic(run_dir / "pretrain.json", json.dumps(record, indent=2) + "\n")
+    # The warm start alone, to compare with what RL makes of it.
+    from secr_env.training.checkpoints import save_model_atomic, save_vecnormalize_atomic
+
+    save_model_atomic(model, run_dir / "pretrained_model.zip")
+    vn = model.get_vec_normalize_env()
+    if vn is not None:
+        save_vecnormalize_atomic(vn, run_dir / "vecnormalize.pkl")
 
 
 def run_dir_for(cfg: TrainConfig) -> Path:
@@ -153,7 +188,7 @@ def train(cfg: TrainConfig) -> TrainResult:
     interrupted = completed = False
     _SignalState.received = None
     try:
-        venv = make_vec_env(cfg.env, n_envs, cfg.seed, cfg.env_kwargs)
+        venv = make_vec_env(cfg.env, n_envs, cfg.seed, cfg.env_kwargs, vec_backend=cfg.vec_backend)
         if normalize:
             vn_path = vecnormalize_path_for(cfg.resume) if cfg.resume else None
             if vn_path is not None:
@@ -175,6 +210,8 @@ def train(cfg: TrainConfig) -> TrainResult:
                 verbose=cfg.verbose,
                 **kwargs,
             )
+            if cfg.pretrain_episodes > 0:
+                _warm_start(model, cfg, run_dir)
         callbacks = []
         if cfg.save_freq > 0:
             callbacks.append(AtomicCheckpointCallback(cfg.save_freq, run_dir, cfg.algo))

@@ -1,0 +1,363 @@
+"""Batched physics backends: advance K worlds by one control step in one call.
+
+A backend steps the MuJoCo state of K :class:`~secr_env.sim.simulation.Simulation` worlds. It
+reads each world's state from its own ``MjData``, runs ``frame_skip`` physics steps for all of
+them at once, and writes every field back into the world's ``MjData`` (derived quantities
+included, one physics step behind the state as after ``mj_step``), so the single environment's
+own reward, observation and termination code runs unchanged on the result.
+
+* :class:`CpuBackend` uses ``mujoco.batch.Batch`` (MuJoCo's C++ thread pool, persistent: one
+  ``MjData`` per world, with each world on its own ``MjModel``). It is bit-identical to
+  ``mj_step`` on each world, at any thread count.
+* :class:`WarpBackend` uses MuJoCo Warp (``pip install 'secr-env[warp]'``) on a CUDA device or
+  Warp's CPU device. It computes in float32 on the GPU kernels' algorithms, so it matches C
+  MuJoCo only to a tolerance.
+
+A world whose step raised a MuJoCo warning (divergence, full contact buffer, ...) or error is
+reported as failed; the caller then re-runs that world's control step serially with the single
+environment's code, which reproduces its divergence handling exactly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Sequence
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from secr_env.sim.simulation import Simulation
+
+_INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
+
+#: Backend names accepted by :class:`~secr_env.vector.env.BatchedVectorEnv`.
+BACKENDS = ("cpu", "warp")
+
+
+def _check_nthread(nthread: int | None) -> int:
+    if nthread is None:
+        return os.cpu_count() or 1
+    if isinstance(nthread, bool) or not isinstance(nthread, (int, np.integer)) or nthread < 1:
+        raise ValueError(f"invalid nthread={nthread!r}: allowed an integer >= 1 or None (all)")
+    return int(nthread)
+
+
+class PhysicsBackend:
+    """Interface of a batched backend over the worlds ``sims`` (all of one scene layout)."""
+
+    name = ""
+
+    def __init__(self, sims: Sequence[Simulation]) -> None:
+        if len(sims) < 1:
+            raise ValueError("invalid number of worlds 0: allowed >= 1")
+        self.sims = list(sims)
+        self.frame_skip = sims[0].frame_skip
+
+    def models_changed(self, ids: Sequence[int]) -> None:
+        """Worlds ``ids`` had their ``MjModel`` edited (a reset randomised the object)."""
+
+    def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
+        """Advance worlds ``ids`` (sorted, unique) by ``frame_skip`` physics steps.
+
+        Args:
+            ids: world indices, int, shape (n,).
+            ctrl: full ``ctrl`` vector of each of those worlds, shape (n, nu).
+
+        Returns:
+            ``ok``, bool, shape (n,): False where the world raised a MuJoCo warning or error and
+            must be re-stepped serially (its ``MjData`` is untouched).
+        """
+        raise NotImplementedError
+
+    def write_back(self, i: int) -> None:
+        """Copy the stepped world ``i`` (state and derived fields) into its ``MjData``."""
+        raise NotImplementedError
+
+    def close(self) -> None:
+        """Release threads and device memory."""
+
+
+class CpuBackend(PhysicsBackend):
+    """``mujoco.batch`` on ``nthread`` threads (default: all cores), bit-identical to C MuJoCo.
+
+    Args:
+        sims: the worlds.
+        nthread: threads of the batch's pool, including the caller's; None = ``os.cpu_count()``.
+    """
+
+    name = "cpu"
+
+    def __init__(self, sims: Sequence[Simulation], nthread: int | None = None) -> None:
+        super().__init__(sims)
+        self.nthread = _check_nthread(nthread)
+        from mujoco import batch as mj_batch
+
+        self._batch_mod = mj_batch
+        # persistent=True: one MjData per world, so contacts and constraint forces (arena
+        # fields the batch cannot bind) come back whole with get_data().
+        self._batch = mj_batch.Batch(sims[0].model, len(sims), self.nthread, persistent=True)
+        self._batch.set_models([s.model for s in self.sims])
+        self._state = self._batch.state  # (K, nstate) mjSTATE_INTEGRATION rows
+        self._ctrl = self._batch.bind("ctrl")
+        self._warning = self._batch.warning  # (K, mjNWARNING, [lastinfo, number]), writable
+        self._models_dirty = False
+
+    def models_changed(self, ids: Sequence[int]) -> None:
+        # The batch reads the caller models but must be told again after one was edited.
+        if len(ids):
+            self._models_dirty = True
+
+    def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
+        if self._models_dirty:
+            self._batch.set_models([s.model for s in self.sims])
+            self._models_dirty = False
+        for i in ids:
+            s = self.sims[i]
+            mujoco.mj_getState(s.model, s.data, self._state[i], _INTEGRATION)
+        self._ctrl[ids] = ctrl
+        # Zeroed per call: a warning during this call then shows as a count >= 1 (a divergence
+        # resets MjData, counters included, before counting, so totals alone could hide it).
+        self._warning[ids] = 0
+        sel = None if len(ids) == len(self.sims) else np.asarray(ids, dtype=np.int32)
+        failed = np.zeros(len(ids), dtype=bool)
+        try:
+            self._batch.step(sel, nstep=self.frame_skip)
+        except self._batch_mod.SimulationError as exc:
+            failed = np.isin(ids, exc.ids)
+        warned = self._warning[ids, :, 1].any(axis=1)
+        return ~(failed | warned)
+
+    def write_back(self, i: int) -> None:
+        s = self.sims[i]
+        before = [w.number for w in s._warnings]
+        self._batch.get_data(i, s.data)
+        # No warning happened in this call: keep the world's own counters, as mj_step would.
+        for w, n in zip(s._warnings, before, strict=True):
+            if w.number != n:
+                w.number = n
+
+    def close(self) -> None:
+        self._batch = None
+
+
+class _HostArray:
+    """A device array, copied to the host on first use and then reused."""
+
+    def __init__(self, array: Any) -> None:
+        self._array, self._host = array, None
+        self.shape, self.dtype = array.shape, array.dtype
+
+    def numpy(self) -> np.ndarray:
+        if self._host is None:
+            self._host = self._array.numpy()
+        return self._host
+
+
+class _HostView:
+    """Read-only host view of a MuJoCo Warp ``Data`` after one step.
+
+    ``mujoco_warp.get_data_into`` reads every array of all worlds to extract one world; through
+    this view each array crosses to the host once per step instead of once per world.
+    """
+
+    def __init__(self, obj: Any, array_type: type) -> None:
+        self._obj, self._array_type, self._cache = obj, array_type, {}
+
+    def __getattr__(self, name: str) -> Any:
+        cache = self.__dict__["_cache"]
+        if name not in cache:
+            value = getattr(self._obj, name)
+            if isinstance(value, self._array_type):
+                value = _HostArray(value)
+            elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+                value = _HostView(value, self._array_type)
+            cache[name] = value
+        return cache[name]
+
+
+class WarpBackend(PhysicsBackend):
+    """MuJoCo Warp on ``device`` (``"cuda:0"``, ``"cpu"``, or None for Warp's default).
+
+    All worlds share one device model. Fields the single environment randomises per world
+    (object mass, inertia, size and collision bounds) are batched per world; collision filters
+    (``geom_contype``/``geom_conaffinity``) cannot differ between worlds in MuJoCo Warp, so
+    worlds with different active objects raise ``NotImplementedError``.
+
+    On a CUDA device the ``frame_skip`` physics steps are captured once as a CUDA graph.
+    MuJoCo Warp has no warning counters: a world is reported failed when its state is not
+    finite, and is then re-stepped serially in C MuJoCo.
+    """
+
+    name = "warp"
+    #: MjModel fields that may differ between worlds (batched on the device).
+    PER_WORLD_FIELDS = (
+        "body_mass",
+        "body_inertia",
+        "geom_size",
+        "geom_aabb",
+        "geom_rbound",
+        "body_gravcomp",
+    )
+    #: Per-world MjModel fields that MuJoCo Warp shares between worlds.
+    SHARED_FIELDS = ("geom_contype", "geom_conaffinity")
+
+    def __init__(
+        self,
+        sims: Sequence[Simulation],
+        device: str | None = None,
+        nconmax: int | None = None,
+        njmax: int | None = None,
+    ) -> None:
+        super().__init__(sims)
+        try:
+            import mujoco_warp as mjw
+            import warp as wp
+        except ImportError as exc:
+            raise ImportError(
+                "backend='warp' needs MuJoCo Warp: pip install 'secr-env[warp]' "
+                f"(mujoco-warp matching mujoco {mujoco.__version__}, warp-lang); {exc}"
+            ) from exc
+        self.wp, self.mjw = wp, mjw
+        self.device = wp.get_device(device)
+        m0, d0 = sims[0].model, sims[0].data
+        k = len(sims)
+        self._k = k
+        with wp.ScopedDevice(self.device):
+            try:
+                self._m = mjw.put_model(m0, batch_sizes=dict.fromkeys(self.PER_WORLD_FIELDS, k))
+            except NotImplementedError as exc:
+                raise NotImplementedError(
+                    f"backend='warp': MuJoCo Warp does not support this model: {exc}"
+                ) from exc
+            # Contact and constraint capacity per world: a wrapped object touches many disks.
+            self._d = mjw.put_data(
+                m0,
+                d0,
+                nworld=k,
+                nconmax=nconmax if nconmax is not None else 64,
+                njmax=njmax if njmax is not None else 512,
+            )
+        self._graph: Any = None
+        self._host: _HostView | None = None
+        self._stepped = np.zeros(k, dtype=bool)
+        self._time = np.zeros(k)  # float64 time after the step, as C MuJoCo accumulates it
+        self._upload_models()
+
+    # --- model ----------------------------------------------------------------------------
+    def _upload_models(self) -> None:
+        models = [s.model for s in self.sims]
+        for name in self.SHARED_FIELDS:
+            ref = getattr(models[0], name)
+            for i, m in enumerate(models[1:], start=1):
+                if not np.array_equal(getattr(m, name), ref):
+                    raise NotImplementedError(
+                        f"backend='warp': per-world {name} (world 0 and world {i} differ, e.g. "
+                        "different grasp objects from object='random') is not supported: MuJoCo "
+                        "Warp shares collision filters between worlds; pass a fixed object=..."
+                    )
+        shared = getattr(self._m, self.SHARED_FIELDS[0]).numpy()
+        if not np.array_equal(shared, models[0].geom_contype):
+            for name in self.SHARED_FIELDS:
+                getattr(self._m, name).assign(getattr(models[0], name))
+            self._graph = None
+        for name in self.PER_WORLD_FIELDS:
+            arr = getattr(self._m, name)
+            like = arr.numpy()  # (K, n, ...) with vector types expanded
+            host = np.stack([getattr(m, name) for m in models]).astype(like.dtype)
+            arr.assign(host.reshape(like.shape))
+
+    def models_changed(self, ids: Sequence[int]) -> None:
+        if len(ids):
+            self._upload_models()
+
+    # --- stepping -------------------------------------------------------------------------
+    def _gather(self, name: str, ids: np.ndarray, values: np.ndarray | None = None) -> None:
+        arr = getattr(self._d, name)
+        host = arr.numpy()
+        if values is None:
+            for i in ids:
+                host[i] = getattr(self.sims[i].data, name).reshape(host[i].shape)
+        else:
+            host[ids] = values.reshape(host[ids].shape)
+        arr.assign(host)
+
+    def _substeps(self) -> None:
+        for _ in range(self.frame_skip):
+            self.mjw.step(self._m, self._d)
+
+    def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
+        wp = self.wp
+        with wp.ScopedDevice(self.device):
+            for name in (
+                "qpos",
+                "qvel",
+                "act",
+                "qacc_warmstart",
+                "mocap_pos",
+                "mocap_quat",
+                "eq_active",
+            ):
+                self._gather(name, ids)
+            self._gather("ctrl", ids, ctrl)
+            t = self._d.time.numpy()
+            t[ids] = [self.sims[i].data.time for i in ids]
+            self._d.time.assign(t)
+            # Warp keeps time in float32; the tasks compare time with thresholds (release at
+            # grasp_time_s), so the world gets C MuJoCo's float64 sum back instead.
+            dt = float(self.sims[0].model.opt.timestep)
+            for i in ids:
+                ti = float(self.sims[i].data.time)
+                for _ in range(self.frame_skip):
+                    ti += dt
+                self._time[i] = ti
+            if self.device.is_cuda:
+                if self._graph is None:
+                    with wp.ScopedCapture() as cap:
+                        self._substeps()
+                    self._graph = cap.graph
+                wp.capture_launch(self._graph)
+            else:
+                self._substeps()
+            wp.synchronize_device(self.device)
+        qpos, qvel = self._d.qpos.numpy()[ids], self._d.qvel.numpy()[ids]
+        ok = np.isfinite(qpos).all(axis=1) & np.isfinite(qvel).all(axis=1)
+        self._stepped[:] = False
+        self._stepped[ids] = True
+        self._host = _HostView(self._d, wp.array)
+        return ok
+
+    def write_back(self, i: int) -> None:
+        if not self._stepped[i]:
+            raise RuntimeError(f"world {i} was not stepped in the last call")
+        s = self.sims[i]
+        self.mjw.get_data_into(s.data, s.model, self._host, world_id=i)
+        s.data.time = self._time[i]
+        # get_data_into fills contact.geom but not the geom1/geom2 aliases the tasks read.
+        c = s.data.contact
+        if s.data.ncon:
+            c.geom1[:] = c.geom[:, 0]
+            c.geom2[:] = c.geom[:, 1]
+
+    def close(self) -> None:
+        self._graph = self._host = None
+        self._m = self._d = None
+
+
+def make_backend(name: str, sims: Sequence[Simulation], **options: Any) -> PhysicsBackend:
+    """The backend ``name`` (one of :data:`BACKENDS`) over ``sims``; ``options`` go to it."""
+    if name == "cpu":
+        allowed = {"nthread"}
+        cls: type[PhysicsBackend] = CpuBackend
+    elif name == "warp":
+        allowed = {"device", "nconmax", "njmax"}
+        cls = WarpBackend
+    else:
+        raise ValueError(f"invalid backend={name!r}: allowed one of {list(BACKENDS)}")
+    bad = sorted(set(options) - allowed)
+    if bad:
+        raise ValueError(
+            f"invalid backend option(s) {bad} for backend={name!r}: allowed {sorted(allowed)}"
+        )
+    return cls(sims, **options)  # type: ignore[call-arg]

@@ -1,0 +1,290 @@
+"""Batched vector env (secr_env.vector) against K separate single environments.
+
+The reference everywhere is gymnasium's SyncVectorEnv over ``gym.make(ID)``: K separate single
+environments stepped one after the other, with gymnasium's own autoreset and info batching.
+
+Tolerances: the ``cpu`` backend (mujoco.batch) must be bit-identical (``np.array_equal``) in
+observations, rewards, terminated, truncated and every info entry. The ``warp`` backend computes
+in float32: observations within 2e-3 absolute + 2e-3 relative (a few float32 ulps of a 100 N
+tension or a 50 rad/s rate are far below that; a wrong contact or a missed substep is far
+above), rewards within 1e-3, flags equal.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import secr_env  # noqa: F401  (registers the ids)
+from secr_env.policies import GraspPolicy
+from secr_env.vector import BatchedVectorEnv
+
+HAS_WARP = (
+    importlib.util.find_spec("mujoco_warp") is not None
+    and importlib.util.find_spec("warp") is not None
+)
+
+
+def _sync(env_id: str, k: int, **kwargs) -> gym.vector.SyncVectorEnv:
+    return gym.vector.SyncVectorEnv([lambda: gym.make(env_id, **kwargs) for _ in range(k)])
+
+
+def _assert_same_step(got, ref, t: int) -> None:
+    names = ("obs", "reward", "terminated", "truncated")
+    for name, a, b in zip(names, got[:4], ref[:4], strict=True):
+        assert a.dtype == b.dtype, (t, name)
+        assert np.array_equal(a, b), f"step {t}: {name} differs: {a} vs {b}"
+    assert got[4].keys() == ref[4].keys(), t
+    for key in ref[4]:
+        assert np.array_equal(np.asarray(got[4][key]), np.asarray(ref[4][key])), (t, key)
+
+
+def _grasp_actions(envs: BatchedVectorEnv, rng: np.random.Generator) -> np.ndarray:
+    """The scripted grasp of each world's object, plus noise on every servo."""
+    acts = []
+    for w in envs.worlds:
+        base = GraspPolicy.for_object(w.active, "secr").act(w.data.time)
+        acts.append(base + rng.normal(0.0, 0.02, 3))
+    return np.asarray(acts, dtype=np.float32)
+
+
+def test_cpu_grasp_episode_with_contacts_is_bit_identical():
+    """Grasp episodes (random objects, sizes, masses, poses per world) through release, hold,
+    loss of the object (terminated) and the autoreset that follows."""
+    k, steps = 3, 200  # with this seed and noise every world holds, then drops, by step 180
+    vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu")
+    ref = _sync("SECR-Grasp-v0", k)
+    got_reset, ref_reset = vec.reset(seed=3), ref.reset(seed=3)
+    assert np.array_equal(got_reset[0], ref_reset[0])
+    assert list(got_reset[1]["object"]) == list(ref_reset[1]["object"])
+    assert len(set(got_reset[1]["object"])) > 1  # the worlds really run different models
+    rng = np.random.default_rng(0)
+    max_contacts, successes, terminations, autoresets = 0, 0, 0, 0
+    for t in range(steps):
+        a = _grasp_actions(vec, rng)
+        got, exp = vec.step(a), ref.step(a)
+        _assert_same_step(got, exp, t)
+        max_contacts = max(max_contacts, int(got[4]["contacts"].max()))
+        successes += int(np.sum(got[4]["is_success"]))
+        terminations += int(np.sum(got[2]))
+        autoresets += int(np.sum(got[4]["time"] == 0.0))
+    assert max_contacts >= 3  # the episode has robot-object contacts
+    assert successes >= 1  # held after the support was released
+    assert terminations >= 1  # then lost
+    assert autoresets >= 1  # and the autoreset happened in the window
+    assert vec.serial_fallbacks == 0  # every step went through the batched call
+    vec.close()
+    ref.close()
+
+
+@pytest.mark.parametrize("nthread", [1, 2])
+@pytest.mark.parametrize("env_id", ["SECR-Bend-v0", "CCECR-Contract-v0"])
+def test_cpu_autoreset_and_success_like_sync_vector_env(env_id, nthread):
+    """Short episodes: NEXT_STEP autoreset, info masks and is_success as SyncVectorEnv."""
+    k = 3
+    vec = BatchedVectorEnv(
+        env_id, k, backend="cpu", backend_options={"nthread": nthread}, max_episode_steps=6
+    )
+    ref = _sync(env_id, k, max_episode_steps=6)
+    assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
+    assert np.array_equal(
+        vec.reset(seed=[7, None, 9])[0][[0, 2]], ref.reset(seed=[7, 8, 9])[0][[0, 2]]
+    )
+    vec.reset(seed=11)
+    ref.reset(seed=11)
+    rng = np.random.default_rng(1)
+    truncations = 0
+    for t in range(20):
+        a = rng.uniform(-1.5, 1.5, (k, 3))  # out-of-range values are clipped per world
+        got, exp = vec.step(a), ref.step(a)
+        _assert_same_step(got, exp, t)
+        truncations += int(got[3].sum())
+    assert truncations == 3 * k  # steps 6, 13, 20 end an episode in every world
+    vec.close()
+    ref.close()
+
+
+def test_cpu_divergence_falls_back_to_the_single_env_code():
+    """A world that blows up is stepped serially: sim_unstable, truncated, same state."""
+    k = 2
+    vec = BatchedVectorEnv("SECR-Bend-v0", k, backend="cpu")
+    ref = _sync("SECR-Bend-v0", k)
+    vec.reset(seed=0)
+    ref.reset(seed=0)
+    for envs in (vec.worlds, [e.unwrapped for e in ref.envs]):
+        envs[1].data.qvel[:] = 1e12  # MuJoCo resets this world with a warning at once
+    a = np.zeros((k, 3))
+    got, exp = vec.step(a), ref.step(a)
+    _assert_same_step(got, exp, 0)
+    assert list(got[3]) == [False, True] and bool(got[4]["sim_unstable"][1])
+    assert vec.serial_fallbacks == 1
+    _assert_same_step(vec.step(a), ref.step(a), 1)  # the autoreset of world 1
+    vec.close()
+    ref.close()
+
+
+def test_make_vec_entry_point_and_spaces():
+    envs = gym.make_vec("CCECR-Bend-v0", num_envs=2, vectorization_mode="vector_entry_point")
+    assert isinstance(envs, BatchedVectorEnv)
+    assert envs.metadata["backend"] == "cpu"
+    assert envs.worlds[0].params.k == 1.0  # the CCECR preset, not the SECR one
+    assert envs.envs[0].spec.max_episode_steps == 200
+    single = gym.make("CCECR-Bend-v0")
+    assert envs.single_observation_space == single.observation_space
+    assert envs.action_space.shape == (2, 3)
+    obs, _ = envs.reset(seed=0)
+    assert envs.observation_space.contains(obs)
+    envs.close()
+
+
+def test_bad_input_raises_naming_the_parameter():
+    with pytest.raises(ValueError, match="num_envs"):
+        BatchedVectorEnv("SECR-Bend-v0", 0)
+    with pytest.raises(ValueError, match="backend"):
+        BatchedVectorEnv("SECR-Bend-v0", 2, backend="gpu")
+    with pytest.raises(ValueError, match="nthread"):
+        BatchedVectorEnv("SECR-Bend-v0", 2, backend_options={"nthread": 0})
+    with pytest.raises(ValueError, match="device"):
+        BatchedVectorEnv("SECR-Bend-v0", 2, backend_options={"device": "cuda"})
+    with pytest.raises(ValueError, match="render_mode"):
+        BatchedVectorEnv("SECR-Bend-v0", 2, render_mode="rgb_array")
+    envs = BatchedVectorEnv("SECR-Bend-v0", 2)
+    envs.reset(seed=0)
+    with pytest.raises(ValueError, match="actions shape"):
+        envs.step(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="NaN"):
+        envs.step(np.full((2, 3), np.nan))
+    envs.close()
+
+
+def test_sb3_adapter_equals_dummy_vec_env():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from secr_env.vector import SB3BatchedVecEnv
+
+    k, kw = 2, {"max_episode_steps": 4}
+    ours = SB3BatchedVecEnv(BatchedVectorEnv("SECR-Contract-v0", k, **kw))
+    ref = DummyVecEnv([lambda: gym.make("SECR-Contract-v0", **kw) for _ in range(k)])
+    ours.seed(5)
+    ref.seed(5)
+    assert np.array_equal(ours.reset(), ref.reset())
+    rng = np.random.default_rng(2)
+    dones = 0
+    for t in range(10):
+        a = rng.uniform(-1, 1, (k, 3)).astype(np.float32)
+        o1, r1, d1, i1 = ours.step(a)
+        o2, r2, d2, i2 = ref.step(a)
+        assert np.array_equal(o1, o2) and np.array_equal(r1, r2) and np.array_equal(d1, d2), t
+        assert r1.dtype == r2.dtype and d1.dtype == d2.dtype
+        for a_info, b_info in zip(i1, i2, strict=True):
+            assert a_info.keys() == b_info.keys(), t
+            for key in b_info:
+                assert np.array_equal(a_info[key], b_info[key]), (t, key)
+        dones += int(d1.sum())
+    assert dones == 2 * k  # steps 4 and 8
+    assert ours.env_method("robot_length") == ref.env_method("robot_length")
+    assert ours.get_attr("render_mode") == [None, None]
+    ours.close()
+
+
+def test_train_cli_runs_with_vec_backend_cpu(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("yaml")
+    from secr_env.training.cli import main
+
+    hp = tmp_path / "tiny.yml"
+    hp.write_text(
+        "default:\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n  normalize: false\n"
+        "  policy_kwargs:\n    net_arch: {pi: [16], vf: [16]}\n"
+    )
+    argv = ["--env", "SECR-Bend-v0", "--algo", "ppo", "--timesteps", "256", "--n-envs", "2"]
+    argv += ["--vec-backend", "cpu", "--hyperparams", str(hp), "--log-dir", str(tmp_path)]
+    argv += ["--env-kwargs", '{"max_episode_steps": 50}', "--no-progress", "--seed", "1"]
+    assert main(argv) == 0
+    run = tmp_path / "SECR-Bend-v0_ppo_s1"
+    assert (run / "final_model.zip").exists()
+    import json
+
+    assert json.loads((run / "config.json").read_text())["args"]["vec_backend"] == "cpu"
+
+
+# --- MuJoCo Warp ------------------------------------------------------------------------------
+warp_only = pytest.mark.skipif(not HAS_WARP, reason="needs secr-env[warp] (mujoco-warp)")
+
+
+@warp_only
+def test_warp_rejects_per_world_object_choice():
+    with pytest.raises(NotImplementedError, match="object='random'"):
+        BatchedVectorEnv("SECR-Grasp-v0", 2, backend="warp", backend_options={"device": "cpu"})
+
+
+@warp_only
+@pytest.mark.slow
+def test_warp_cpu_device_matches_single_envs_without_contacts():
+    """Warp's CPU device, 2 worlds, 5 control steps of random actions from reset (no contact).
+
+    The first Warp call compiles its kernels (minutes on 2 cores; cached in ~/.cache/warp).
+    """
+    k = 2
+    vec = BatchedVectorEnv("SECR-Bend-v0", k, backend="warp", backend_options={"device": "cpu"})
+    ref = _sync("SECR-Bend-v0", k)
+    vec.reset(seed=1)
+    ref.reset(seed=1)
+    tip = slice(-12, -9)  # tip position block of the Bend observation (then axis, task)
+    rng = np.random.default_rng(0)
+    for t in range(5):
+        a = rng.uniform(-1, 1, (k, 3)).astype(np.float32)
+        got, exp = vec.step(a), ref.step(a)
+        # float32 kernels: angles ~1e-6 rad, rates ~1e-4 rad/s, tensions ~1e-3 N measured
+        np.testing.assert_allclose(got[0], exp[0], rtol=1e-4, atol=5e-3, err_msg=f"step {t}")
+        np.testing.assert_allclose(got[0][:, tip], exp[0][:, tip], rtol=0, atol=1e-5)
+        np.testing.assert_allclose(got[1], exp[1], rtol=0, atol=1e-4)
+        assert np.array_equal(got[3], exp[3]) and np.array_equal(got[4]["time"], exp[4]["time"])
+    assert vec.serial_fallbacks == 0
+    vec.close()
+
+
+@warp_only
+@pytest.mark.slow
+def test_warp_cpu_device_grasp_contacts():
+    """Warp in contact: 2 worlds holding a cylinder, from a mid-episode state (C, 100 steps).
+
+    In contact MuJoCo Warp does not reproduce C MuJoCo to float32: from the same state its
+    cylinder-cylinder collision (GJK/EPA with multi-contact, in float32) finds 3 contacts where
+    C finds 2, with other depths and normals, and after 2 control steps the tip is 5-13 mm away
+    from C's (measured). What is asserted: the task sees the contacts (valid robot-object geom
+    ids carried back into MjData), the held object stays within 1 mm of C's while the support
+    still holds it, and the float64 time is C's.
+    """
+    k, kw = 2, {"object": "cylinder"}
+    ref = _sync("SECR-Grasp-v0", k, **kw)
+    ref.reset(seed=20)
+    pol = GraspPolicy.for_object("cylinder", "secr")
+    for _ in range(100):
+        ref.step(np.stack([pol.act(e.unwrapped.data.time) for e in ref.envs]))
+    vec = BatchedVectorEnv(
+        "SECR-Grasp-v0", k, backend="warp", backend_options={"device": "cpu"}, **kw
+    )
+    vec.reset(seed=20)
+    for w, e in zip(vec.worlds, ref.envs, strict=True):
+        state = e.unwrapped.__getstate__()  # the pickling hooks carry the whole episode state
+        w.sim.set_state(state["state"])
+        w._set_task_state(state["task"])
+        w._last_action, w._prev_action = state["last_action"], state["prev_action"]
+    for wv, wr in zip(vec.envs, ref.envs, strict=True):
+        wv.set_wrapper_attr("_elapsed_steps", wr.get_wrapper_attr("_elapsed_steps"))
+    vec.backend.models_changed(range(k))
+    for t in range(2):
+        a = np.stack([pol.act(w.data.time) for w in vec.worlds]).astype(np.float32)
+        got, exp = vec.step(a), ref.step(a)
+        assert got[4]["contacts"].min() >= 1 and exp[4]["contacts"].min() >= 1, t
+        np.testing.assert_allclose(got[4]["object_pos"], exp[4]["object_pos"], atol=1e-3)
+        for w in vec.worlds:
+            geoms = w.data.contact.geom[: w.data.ncon]
+            assert np.all(geoms >= 0) and np.all(geoms < w.model.ngeom)
+            assert np.any(geoms == w.objects["cylinder"].geom)
+        assert np.array_equal(got[4]["time"], exp[4]["time"])  # float64 time, as C MuJoCo
+    vec.close()
