@@ -427,21 +427,7 @@ def table(res: dict[str, Any]) -> str:
         )
     sweep = res.get("dt_sweep", [])
     if sweep:
-        lines.append("")
-        lines.append("| flex dt | status | tip x, y, z (mm) | change vs 2 dt (mm) | steps/s |")
-        lines.append("|---:|---|---|---:|---:|")
-        for s in sweep:
-            tip = (
-                "-"
-                if s["tip_pos_m"] is None
-                else ", ".join(f"{1e3 * v:.2f}" for v in s["tip_pos_m"])
-            )
-            ch = s.get("tip_change_vs_2dt_m")
-            ch_s = "-" if ch is None else f"{1e3 * ch:.3f}"
-            lines.append(
-                f"| {s['dt_s']:.3g} | {s['status']} | {tip} | {ch_s} | "
-                f"{s['steps'] / s['wall_s']:,.0f} |"
-            )
+        lines += job.dt_sweep_table(sweep, "flex")
     return "\n".join(lines)
 
 

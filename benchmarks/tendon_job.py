@@ -224,3 +224,22 @@ def disk_center_arclength(p: RobotParams) -> np.ndarray:
     """Arc length of every disk centre from the base face, m, shape (n_disks,)."""
     r = np.array(p.rolling_radii_m())
     return np.cumsum(2.0 * r) - r
+
+
+def dt_sweep_table(sweep: list[dict], label: str) -> list[str]:
+    """Markdown rows of a step-size sweep (``dt_s``, ``status``, ``tip_pos_m`` (m),
+    ``tip_change_vs_2dt_m`` (m), ``steps``, ``wall_s``); ``label`` names the dt column."""
+    lines = [
+        "",
+        f"| {label} dt | status | tip x, y, z (mm) | change vs 2 dt (mm) | steps/s |",
+        "|---:|---|---|---:|---:|",
+    ]
+    for s in sweep:
+        tip = "-" if s["tip_pos_m"] is None else ", ".join(f"{1e3 * v:.2f}" for v in s["tip_pos_m"])
+        ch = s.get("tip_change_vs_2dt_m")
+        ch_s = "-" if ch is None else f"{1e3 * ch:.3f}"
+        lines.append(
+            f"| {s['dt_s']:.3g} | {s['status']} | {tip} | {ch_s} | "
+            f"{s['steps'] / s['wall_s']:,.0f} |"
+        )
+    return lines
