@@ -110,10 +110,21 @@ def main() -> None:
         default={},
         help='JSON merged into every setting, e.g. \'{"observation": "object"}\'',
     )
+    parser.add_argument(
+        "--policies",
+        default=None,
+        help="comma-separated subset of random,scripted,trained (default: all that apply)",
+    )
     parser.add_argument("--json")
     args = parser.parse_args()
     policies = ["random"] + (["scripted"] if "Grasp" in args.env else [])
     policies += ["trained"] if args.model else []
+    if args.policies:
+        wanted = args.policies.split(",")
+        unknown = sorted(set(wanted) - set(policies))
+        if unknown:
+            parser.error(f"--policies: {unknown} not available here (allowed {policies})")
+        policies = [p for p in policies if p in wanted]
     if "Grasp" in args.env and args.objects != "random":
         from secr_env.tasks.grasp import OBJECTS
 

@@ -14,6 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
 
 from secr_env._io import atomic_path  # noqa: E402
 
@@ -37,6 +38,7 @@ def main() -> None:
     ax2.set(xlabel="timesteps", ylabel="evaluation mean return")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1e3:.0f}k"))
     ax1.legend(fontsize=8)
     if args.title:
         fig.suptitle(args.title, fontsize=10)

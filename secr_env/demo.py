@@ -41,14 +41,16 @@ def make_demo(
     width: int = 480,
     height: int = 480,
     camera: str = "side_view",
+    env_kwargs: dict[str, Any] | None = None,
 ) -> tuple[gym.Env, ScriptedPolicy, int]:
-    """Environment, policy and episode length (steps) of a demo."""
+    """Environment, scripted policy and episode length (steps) of a demo; ``env_kwargs`` are
+    passed on to ``gym.make`` (e.g. the observation mode a trained policy needs)."""
     if demo not in DEMOS:
         raise ValueError(f"invalid demo={demo!r}: allowed {list(DEMOS)}")
     if variant not in _PREFIX:
         raise ValueError(f"invalid variant={variant!r}: allowed {sorted(_PREFIX)}")
     task, steps = _DEMO_ENV[demo]
-    kwargs: dict[str, Any] = {"max_episode_steps": steps}
+    kwargs: dict[str, Any] = {"max_episode_steps": steps, **(env_kwargs or {})}
     if render:
         kwargs.update(render_mode="rgb_array", width=width, height=height, camera_name=camera)
     if demo == "grasp":
@@ -109,7 +111,14 @@ def run_demo(
         task, _ = _DEMO_ENV.get(demo, ("", 0))
         actor = load_shipped(f"{_PREFIX.get(variant, variant)}-{task}-v0")
     env, script, steps = make_demo(
-        demo, variant, obj, render=video is not None, width=width, height=height, camera=camera
+        demo,
+        variant,
+        obj,
+        render=video is not None,
+        width=width,
+        height=height,
+        camera=camera,
+        env_kwargs=actor.metadata.get("env_kwargs") if actor is not None else None,
     )
     u = env.unwrapped
     t0 = time.perf_counter()

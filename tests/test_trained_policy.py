@@ -42,7 +42,8 @@ def test_act_matches_hand_computation_and_clips():
 
 
 def test_squashed_actor_stays_inside_the_bounds():
-    a = _actor(squash=True, action_low=np.array([-1.0, 0.0, 2.0]), action_high=np.array([1, 1, 4.0]))
+    lo, hi = np.array([-1.0, 0.0, 2.0]), np.array([1.0, 1.0, 4.0])
+    a = _actor(squash=True, action_low=lo, action_high=hi)
     acts = a.act(np.random.default_rng(1).normal(scale=100, size=(50, 5)))
     assert np.all(acts >= a.action_low - 1e-6) and np.all(acts <= a.action_high + 1e-6)
 
@@ -129,9 +130,41 @@ def test_export_matches_sb3_predict(tmp_path, algo):
 def test_shipped_policies_fit_their_env():
     for env_id in SHIPPED:
         actor = load_shipped(env_id)
-        env = gym.make(env_id)
+        env = gym.make(env_id, **actor.metadata["env_kwargs"])
         assert actor.obs_dim == env.observation_space.shape[0]
         assert actor.act_dim == env.action_space.shape[0]
         assert shipped_path(env_id).stat().st_size < 2_000_000
         assert actor.metadata["env_id"] == env_id
         json.dumps(actor.metadata)
+
+
+# Episodes of the shipped policy re-run here: seeds 1000..1019 (held out from training, whose
+# env seeds start at 0 and evaluation seeds at 10000). Same code on the same CPU reproduces the
+# recorded count exactly; another CPU or MuJoCo build can round differently, and a grasp on the
+# edge can then flip. The margin allows 3 of 20 episodes (0.15) to flip before the test fails.
+SHIPPED_TEST_SEEDS = 20
+SHIPPED_MARGIN = 0.15
+
+
+@pytest.mark.slow
+def test_shipped_grasp_policy_reaches_its_recorded_success_rate():
+    from secr_env.training.evaluation import evaluate
+
+    actor = load_shipped("SECR-Grasp-v0")
+    recorded = actor.metadata["test_seeds"]
+    assert recorded["seed"] == 1000 and recorded["episodes"] == SHIPPED_TEST_SEEDS
+    r = evaluate("shipped", "SECR-Grasp-v0", episodes=SHIPPED_TEST_SEEDS, seed=1000)
+    assert r["success_rate"] >= recorded["success_rate"] - SHIPPED_MARGIN, r
+    # and it is a real policy: random actions held 0 of 400 held-out objects (README), so
+    # 5 of 20 cannot be luck
+    assert r["success_rate"] >= 0.25, r
+
+
+def test_evaluate_cli_runs_the_shipped_policy(capsys):
+    from secr_env.cli import main
+
+    argv = ["evaluate", "--model", "shipped", "--env", "SECR-Grasp-v0", "--episodes", "1"]
+    assert main([*argv, "--seed", "1000", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["episodes"] == 1 and report["model"].endswith("SECR-Grasp-v0_ppo.npz")
+    assert report["objects"] and report["mean_length"] >= 150

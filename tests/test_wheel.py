@@ -25,6 +25,7 @@ def test_wheel_installs_and_generates_both_robots(tmp_path):
     assert "secr_env/assets/computer_mouse.obj" in names
     assert "secr_env/xml_templates/grasp_scene.xml" in names
     assert {f"secr_env/hyperparams/{a}.yml" for a in ("ppo", "sac", "td3")} <= set(names)
+    assert any(n.startswith("secr_env/policies/data/") and n.endswith(".npz") for n in names)
 
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)
@@ -42,12 +43,18 @@ def test_wheel_installs_and_generates_both_robots(tmp_path):
         "    print(v, model.nu)\n"
         # The grasp scene includes scene.xml and loads the mouse mesh from assets/.
         "import gymnasium as gym, secr_env\n"
-        "env = gym.make('SECR-Grasp-v0', object='mouse'); env.reset(seed=0)\n"
+        "env = gym.make('SECR-Grasp-v0', object='mouse'); obs, _ = env.reset(seed=0)\n"
         "print(len(secr_env.env_ids()))\n"
+        # The shipped policy runs in the base install: no torch, no stable-baselines3.
+        "import sys\n"
+        "from secr_env.policies.trained import load_shipped\n"
+        "a = load_shipped('SECR-Grasp-v0').act(obs)\n"
+        "assert 'torch' not in sys.modules and 'stable_baselines3' not in sys.modules\n"
+        "print(a.shape[0])\n"
     )
     r = subprocess.run([str(py), "-c", script], capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.split() == ["secr", "3", "ccecr", "3", "6"]
+    assert r.stdout.split() == ["secr", "3", "ccecr", "3", "6", "3"]
     out = tmp_path / "scene.xml"
     cli = env_dir / "bin" / "secr-env"
     r = subprocess.run(

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 # Env id -> policy file inside ``secr_env/policies/data``.
-SHIPPED: dict[str, str] = {}
+SHIPPED: dict[str, str] = {"SECR-Grasp-v0": "SECR-Grasp-v0_ppo.npz"}
 
 _ACTIVATIONS = {
     "tanh": np.tanh,
