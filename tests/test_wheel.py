@@ -48,7 +48,9 @@ def test_wheel_installs_and_generates_both_robots(tmp_path):
         # The shipped policy runs in the base install: no torch, no stable-baselines3.
         "import sys\n"
         "from secr_env.policies.trained import load_shipped\n"
-        "a = load_shipped('SECR-Grasp-v0').act(obs)\n"
+        "actor = load_shipped('SECR-Grasp-v0')\n"
+        "env = gym.make('SECR-Grasp-v0', **actor.metadata['env_kwargs'])\n"
+        "a = actor.act(env.reset(seed=0)[0])\n"
         "assert 'torch' not in sys.modules and 'stable_baselines3' not in sys.modules\n"
         "print(a.shape[0])\n"
     )
