@@ -209,3 +209,21 @@ def test_warm_start_arguments_are_checked():
         scripted_demonstrations("SECR-Bend-v0", 2, 0, 0.99)
     with pytest.raises(ValueError, match="episodes"):
         scripted_demonstrations("SECR-Grasp-v0", 0, 0, 0.99)
+
+
+def test_tensorboard_logs_are_written(tmp_path):
+    """``tensorboard=True`` writes event files under ``<run dir>/tensorboard``."""
+    pytest.importorskip("tensorboard")
+    cfg = TrainConfig(
+        env=ENV,
+        timesteps=128,
+        n_envs=1,
+        env_kwargs=ENV_KWARGS,
+        hyperparams=str(_hp(tmp_path)),
+        log_dir=str(tmp_path / "logs"),
+        progress=False,
+        tensorboard=True,
+    )
+    result = train(cfg)
+    events = list((result.run_dir / "tensorboard").rglob("events.out.tfevents.*"))
+    assert events and events[0].stat().st_size > 0

@@ -55,6 +55,11 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
         metavar="EPISODES",
         help="Grasp ids: warm-start from this many scripted grasp episodes (behaviour cloning)",
     )
+    p.add_argument(
+        "--tensorboard",
+        action="store_true",
+        help="TensorBoard logs in <run dir>/tensorboard (needs the 'train' extra)",
+    )
     p.add_argument("-v", "--verbose", type=int, default=0)
 
 
@@ -88,6 +93,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         torch_threads=args.torch_threads,
         verbose=args.verbose,
         pretrain_episodes=args.pretrain_scripted,
+        tensorboard=args.tensorboard,
         vec_backend=args.vec_backend,
     )
     previous = install_signal_handlers()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib.metadata
+import importlib.util
 import json
 import os
 import signal
@@ -44,6 +45,7 @@ class TrainConfig:
     vec_backend: str = "none"  # "none" (SubprocVecEnv/DummyVecEnv), "cpu" or "warp" (batched)
     # Grasp ids: scripted episodes for a warm start (behaviour cloning + value targets); 0: none
     pretrain_episodes: int = 0
+    tensorboard: bool = False  # TensorBoard logs in <run dir>/tensorboard (extra "train")
 
 
 @dataclasses.dataclass
@@ -172,6 +174,10 @@ def train(cfg: TrainConfig) -> TrainResult:
         resumed_algo = infer_algo(cfg.resume)  # validates the checkpoint before anything starts
         if resumed_algo != cfg.algo:
             raise ValueError(f"checkpoint {cfg.resume} is a {resumed_algo} model, not {cfg.algo}")
+    if cfg.tensorboard and importlib.util.find_spec("tensorboard") is None:
+        raise ValueError(
+            "tensorboard=True needs the tensorboard package: pip install -e '.[train]'"
+        )
     hp = load_hyperparams(cfg.algo, cfg.env, cfg.hyperparams)
     timesteps = int(cfg.timesteps if cfg.timesteps is not None else hp.get("n_timesteps", 1e6))
     n_envs = int(cfg.n_envs if cfg.n_envs is not None else hp.get("n_envs", 1))
@@ -196,8 +202,10 @@ def train(cfg: TrainConfig) -> TrainResult:
                 venv.training = True
             else:
                 venv = VecNormalize(venv, **norm_kwargs)
+        tb_dir = str(run_dir / "tensorboard") if cfg.tensorboard else None
         if cfg.resume is not None:
             model = load_model(cfg.resume, cfg.algo, env=venv, device=cfg.device)
+            model.tensorboard_log = tb_dir
             model.set_random_seed(cfg.seed)
         else:
             cls = algo_class(cfg.algo)
@@ -208,6 +216,7 @@ def train(cfg: TrainConfig) -> TrainResult:
                 seed=cfg.seed,
                 device=cfg.device,
                 verbose=cfg.verbose,
+                tensorboard_log=tb_dir,
                 **kwargs,
             )
             if cfg.pretrain_episodes > 0:
