@@ -402,18 +402,7 @@ def table(res: dict[str, Any]) -> str:
     if res.get("status") == "skipped":
         return f"skipped: {res['reason']}"
     ours, theirs = res["ours"], res.get("theirs")
-    lines = [
-        "| model | dt | steps | wall s | steps/s | x real time | tip x, y, z (mm) |",
-        "|---|---:|---:|---:|---:|---:|---|",
-    ]
-    for r in (ours, theirs):
-        if r is None:
-            continue
-        tip = "-" if r["tip_pos_m"] is None else ", ".join(f"{1e3 * v:.1f}" for v in r["tip_pos_m"])
-        lines.append(
-            f"| {r['model']} | {r['dt_s']:.3g} | {r['steps']} | {r['best_wall_s']:.2f} | "
-            f"{r['steps_per_s']:,.0f} | {r['realtime_factor']:.2f} | {tip} |"
-        )
+    lines = job.model_rows_table([ours, theirs])
     if theirs is not None:
         lines.append("")
         lines.append(

@@ -243,3 +243,21 @@ def dt_sweep_table(sweep: list[dict], label: str) -> list[str]:
             f"{s['steps'] / s['wall_s']:,.0f} |"
         )
     return lines
+
+
+def model_rows_table(rows: list[dict | None]) -> list[str]:
+    """Markdown rows, one per model result (``model``, ``dt_s``, ``steps``, ``best_wall_s``,
+    ``steps_per_s``, ``realtime_factor``, ``tip_pos_m`` in m); None entries are skipped."""
+    lines = [
+        "| model | dt | steps | wall s | steps/s | x real time | tip x, y, z (mm) |",
+        "|---|---:|---:|---:|---:|---:|---|",
+    ]
+    for r in rows:
+        if r is None:
+            continue
+        tip = "-" if r["tip_pos_m"] is None else ", ".join(f"{1e3 * v:.1f}" for v in r["tip_pos_m"])
+        lines.append(
+            f"| {r['model']} | {r['dt_s']:.3g} | {r['steps']} | {r['best_wall_s']:.2f} | "
+            f"{r['steps_per_s']:,.0f} | {r['realtime_factor']:.2f} | {tip} |"
+        )
+    return lines
