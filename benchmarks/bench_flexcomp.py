@@ -277,25 +277,12 @@ def choose_dt(
     sim_s: float = job.SIM_S,
 ):
     """Halve dt until successive tips agree within ``CONVERGENCE_TOL_M``; (dt, the sweep)."""
-    sweep: list[dict[str, Any]] = []
-    dt = dt_start
-    for _ in range(max_halvings + 1):
-        run = simulate(dt, elements_per_disk, tension_n, sim_s)
-        sweep.append(run)
-        print(
-            f"    dt = {dt:.3g} s: {run['status']}, tip {run['tip_pos_m']}, "
-            f"{run['steps'] / run['wall_s']:,.0f} steps/s",
-            flush=True,
-        )
-        if len(sweep) >= 2:
-            a, b = sweep[-2], sweep[-1]
-            if a["tip_pos_m"] is not None and b["tip_pos_m"] is not None:
-                diff = float(np.linalg.norm(np.subtract(a["tip_pos_m"], b["tip_pos_m"])))
-                b["tip_change_vs_2dt_m"] = diff
-                if diff < CONVERGENCE_TOL_M:
-                    return a["dt_s"], sweep
-        dt *= 0.5
-    return None, sweep
+    return job.halve_until_converged(
+        lambda dt: simulate(dt, elements_per_disk, tension_n, sim_s),
+        dt_start,
+        max_halvings,
+        CONVERGENCE_TOL_M,
+    )
 
 
 def carries_load(run: dict[str, Any], ours_tip: list[float], sim_s: float) -> tuple[bool, str]:

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -261,3 +262,36 @@ def model_rows_table(rows: list[dict | None]) -> list[str]:
             f"{r['steps_per_s']:,.0f} | {r['realtime_factor']:.2f} | {tip} |"
         )
     return lines
+
+
+def halve_until_converged(
+    simulate: Callable[[float], dict[str, Any]],
+    dt_start: float,
+    max_halvings: int,
+    tol_m: float,
+) -> tuple[float | None, list[dict[str, Any]]]:
+    """Step-size sweep: run ``simulate(dt)`` for ``dt_start, dt_start / 2, ...`` until two
+    successive tips (``tip_pos_m``, m; None when unstable) agree within ``tol_m``.
+
+    Returns the larger of the two agreeing steps (s), or None, and every run, each annotated
+    with ``tip_change_vs_2dt_m`` (m) where the previous run has a tip.
+    """
+    sweep: list[dict[str, Any]] = []
+    dt = dt_start
+    for _ in range(max_halvings + 1):
+        run = simulate(dt)
+        sweep.append(run)
+        print(
+            f"    dt = {dt:.3g} s: {run['status']}, tip {run['tip_pos_m']}, "
+            f"{run['steps'] / run['wall_s']:,.0f} steps/s",
+            flush=True,
+        )
+        if len(sweep) >= 2:
+            a, b = sweep[-2], sweep[-1]
+            if a["tip_pos_m"] is not None and b["tip_pos_m"] is not None:
+                diff = float(np.linalg.norm(np.subtract(a["tip_pos_m"], b["tip_pos_m"])))
+                b["tip_change_vs_2dt_m"] = diff
+                if diff < tol_m:
+                    return a["dt_s"], sweep
+        dt *= 0.5
+    return None, sweep
