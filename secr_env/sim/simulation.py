@@ -92,12 +92,7 @@ class Simulation:
         stepping stops at the first bad physics step, so the state is never one that MuJoCo
         silently reset.
         """
-        # np.minimum/np.maximum: np.clip's Python wrapper costs more than the arithmetic here.
-        step = self._max_servo_step
-        delta = np.minimum(np.maximum(target_rad - self.setpoint_rad, -step), step)
-        self.setpoint_rad = np.minimum(
-            np.maximum(self.setpoint_rad + delta, 0.0), self.servo_range_rad
-        )
+        self.setpoint_rad = self.next_setpoint(target_rad)
         self.data.ctrl[self.idx.actuator] = self.setpoint_rad
         before = self._warning_count()
         for _ in range(self.frame_skip):
@@ -109,6 +104,19 @@ class Simulation:
                 break
         if self._warning_count() != before:
             self.unstable = True
+        return self.check_finite()
+
+    def next_setpoint(self, target_rad: np.ndarray) -> np.ndarray:
+        """The servo set-points (rad, shape (3,)) after one control step towards
+        ``target_rad``: the sampled rate limit, then the servo range. Does not change state."""
+        # np.minimum/np.maximum: np.clip's Python wrapper costs more than the arithmetic here.
+        step = self._max_servo_step
+        delta = np.minimum(np.maximum(target_rad - self.setpoint_rad, -step), step)
+        return np.minimum(np.maximum(self.setpoint_rad + delta, 0.0), self.servo_range_rad)
+
+    def check_finite(self) -> bool:
+        """Mark the simulation unstable if ``qpos`` or ``qvel`` holds a NaN or inf; returns
+        :attr:`unstable`. (The tail of :meth:`step`, for code that steps the physics itself.)"""
         # A NaN or inf anywhere makes the sums non-finite (one reduction each, no temporaries).
         if not self.unstable and not math.isfinite(self.data.qpos.sum() + self.data.qvel.sum()):
             self.unstable = True

@@ -16,7 +16,6 @@ stepped serially by the single environment's code, so divergence handling is exa
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
@@ -148,11 +147,7 @@ class BatchedVectorEnv(SyncVectorEnv):
                 return serial(target_rad)
             venv.backend.write_back(i)
             sim.setpoint_rad = p.setpoint
-            # The tail of Simulation.step: a non-finite state is a divergence too.
-            d = sim.data
-            if not sim.unstable and not math.isfinite(d.qpos.sum() + d.qvel.sum()):
-                sim.unstable = True
-            return sim.unstable
+            return sim.check_finite()
 
         return step
 
@@ -172,9 +167,7 @@ class BatchedVectorEnv(SyncVectorEnv):
             a = np.asarray(actions[i], dtype=np.float64)
             a = np.minimum(np.maximum(a, -1.0), 1.0)
             target = sim.action_to_angle(a)
-            lim = sim._max_servo_step
-            delta = np.minimum(np.maximum(target - sim.setpoint_rad, -lim), lim)
-            setpoint = np.minimum(np.maximum(sim.setpoint_rad + delta, 0.0), sim.servo_range_rad)
+            setpoint = sim.next_setpoint(target)
             ctrl[row] = sim.data.ctrl
             ctrl[row, sim.idx.actuator] = setpoint
             targets.append(target)
