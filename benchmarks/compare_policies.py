@@ -31,16 +31,9 @@ from secr_env.training.evaluation import wilson_interval
 def _trained_actor(model_path: str, env_id: str):
     """``(obs, env) -> action`` of an SB3 checkpoint (.zip), a policy file (.npz) or
     ``shipped`` (the policy the package ships for ``env_id``)."""
-    from pathlib import Path
+    from secr_env.training.evaluation import load_policy
 
-    from secr_env.policies.trained import MlpActor, shipped_path
-    from secr_env.training.evaluation import _sb3_actor
-
-    path = shipped_path(env_id) if model_path == "shipped" else Path(model_path)
-    if path.suffix == ".npz":
-        actor = MlpActor.load(path)
-        return lambda obs, env: actor.act(obs)
-    act = _sb3_actor(path, None, "cpu", True)
+    act = load_policy(model_path, env_id).act
     return lambda obs, env: act(obs)
 
 

@@ -33,6 +33,15 @@ _DEMO_ENV = {
 _PREFIX = {"secr": "SECR", "ccecr": "CCECR"}
 
 
+def demo_env_id(demo: str, variant: str) -> str:
+    """The env id a demo runs in, e.g. ``SECR-Grasp-v0``; ValueError for a bad name."""
+    if demo not in DEMOS:
+        raise ValueError(f"invalid demo={demo!r}: allowed {list(DEMOS)}")
+    if variant not in _PREFIX:
+        raise ValueError(f"invalid variant={variant!r}: allowed {sorted(_PREFIX)}")
+    return f"{_PREFIX[variant]}-{_DEMO_ENV[demo][0]}-v0"
+
+
 def make_demo(
     demo: str,
     variant: str,
@@ -45,11 +54,8 @@ def make_demo(
 ) -> tuple[gym.Env, ScriptedPolicy, int]:
     """Environment, scripted policy and episode length (steps) of a demo; ``env_kwargs`` are
     passed on to ``gym.make`` (e.g. the observation mode a trained policy needs)."""
-    if demo not in DEMOS:
-        raise ValueError(f"invalid demo={demo!r}: allowed {list(DEMOS)}")
-    if variant not in _PREFIX:
-        raise ValueError(f"invalid variant={variant!r}: allowed {sorted(_PREFIX)}")
-    task, steps = _DEMO_ENV[demo]
+    env_id = demo_env_id(demo, variant)
+    steps = _DEMO_ENV[demo][1]
     kwargs: dict[str, Any] = {"max_episode_steps": steps, **(env_kwargs or {})}
     if render:
         kwargs.update(render_mode="rgb_array", width=width, height=height, camera_name=camera)
@@ -62,7 +68,7 @@ def make_demo(
         policy = UncurlPolicy()
     else:
         policy = ContractBendPolicy()
-    env = gym.make(f"{_PREFIX[variant]}-{task}-v0", **kwargs)
+    env = gym.make(env_id, **kwargs)
     return env, policy, steps
 
 
@@ -108,8 +114,7 @@ def run_demo(
     if policy == "trained":
         from secr_env.policies.trained import load_shipped
 
-        task, _ = _DEMO_ENV.get(demo, ("", 0))
-        actor = load_shipped(f"{_PREFIX.get(variant, variant)}-{task}-v0")
+        actor = load_shipped(demo_env_id(demo, variant))
     env, script, steps = make_demo(
         demo,
         variant,

@@ -200,6 +200,11 @@ def test_scripted_warm_start_clones_the_grasp(tmp_path):
     assert record["episodes"] == 3 and record["samples"] == 3 * 60
     assert record["action_mse"] < record["action_mse_before"] / 10
     assert (result.run_dir / "pretrained_model.zip").is_file()
+    # its own statistics, not the run's final vecnormalize.pkl
+    from secr_env.training.checkpoints import vecnormalize_path_for
+
+    stats = vecnormalize_path_for(result.run_dir / "pretrained_model.zip")
+    assert stats == result.run_dir / "pretrained_vecnormalize.pkl" and stats.is_file()
 
 
 def test_warm_start_arguments_are_checked():

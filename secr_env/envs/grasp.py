@@ -42,7 +42,6 @@ NOMINAL_POS_M: dict[str, dict[str, tuple[float, float, float]]] = {
 # A distance, not a fall: a fall-only test counted an object that the squeezed arm flung
 # upwards at release (5 m/s, 2 m high) as held, and PPO learned to throw objects.
 HELD_MAX_DISPLACEMENT_M = 0.03
-HELD_MAX_DROP_M = HELD_MAX_DISPLACEMENT_M  # name kept for existing users
 _MAX_CONTACTS = 20
 OBSERVATIONS = ("full", "object")
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import json
 import os
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -141,6 +141,18 @@ class MlpActor:
         if self.obs_mean is not None and self.obs_var is not None:
             out["obs_mean"], out["obs_var"] = self.obs_mean, self.obs_var
         return out
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the policy file ``path`` (``.npz``) atomically; returns the path."""
+        from secr_env._io import atomic_path
+
+        with atomic_path(path) as tmp, open(tmp, "wb") as f:
+            np.savez_compressed(f, **self.arrays())
+        return Path(path)
+
+    def with_metadata(self, **entries: Any) -> MlpActor:
+        """A copy with ``entries`` added to :attr:`metadata`."""
+        return replace(self, metadata={**self.metadata, **entries})
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MlpActor:

@@ -41,17 +41,33 @@ def save_vecnormalize_atomic(venv: Any, path: str | os.PathLike[str]) -> Path:
 
 def vecnormalize_path_for(model_path: str | os.PathLike[str]) -> Path | None:
     """Statistics saved with a checkpoint: ``<algo>_vecnormalize_<N>_steps.pkl`` for
-    ``<algo>_<N>_steps.zip``, else ``vecnormalize.pkl`` in the same directory; None if neither."""
+    ``<algo>_<N>_steps.zip``, ``<name>_vecnormalize.pkl`` for ``<name>_model.zip`` where it
+    exists, else ``vecnormalize.pkl`` in the same directory; None if none exists."""
     p = Path(model_path)
     parts = p.stem.split("_")
     if len(parts) == 3 and parts[2] == "steps":
         candidate = p.with_name(f"{parts[0]}_vecnormalize_{parts[1]}_steps.pkl")
         if candidate.is_file():
             return candidate
-    if p.stem == "best_model" and p.with_name("best_vecnormalize.pkl").is_file():
-        return p.with_name("best_vecnormalize.pkl")
+    if p.stem.endswith("_model"):  # best_model -> best_vecnormalize.pkl, pretrained_model -> ...
+        candidate = p.with_name(f"{p.stem[: -len('_model')]}_vecnormalize.pkl")
+        if candidate.is_file():
+            return candidate
     candidate = p.with_name("vecnormalize.pkl")
     return candidate if candidate.is_file() else None
+
+
+def load_vecnormalize_stats(model_path: str | os.PathLike[str]) -> Any:
+    """The VecNormalize saved with ``model_path`` (see :func:`vecnormalize_path_for`), frozen
+    (``training=False``), or None. Without a venv: only its statistics and ``normalize_obs``
+    are usable, which is all that evaluation and export need."""
+    vn_path = vecnormalize_path_for(model_path)
+    if vn_path is None:
+        return None
+    with open(vn_path, "rb") as f:
+        vn = pickle.load(f)  # noqa: S301 - our own training output
+    vn.training = False
+    return vn
 
 
 def infer_algo(model_path: str | os.PathLike[str]) -> str:

@@ -190,13 +190,15 @@ def _cmd_export(args: argparse.Namespace) -> int:
         if args.test_episodes > 0:
             # Recorded so that a test can re-run exactly these episodes (see tests).
             r = evaluate(args.output, env_id, episodes=args.test_episodes, seed=args.test_seed)
-            meta["test_seeds"] = {
-                "seed": args.test_seed,
-                "episodes": args.test_episodes,
-                "success_rate": r["success_rate"],
-                "mean_return": r["mean_return"],
-            }
-            actor = export_policy(args.model, args.output, meta)
+            actor = actor.with_metadata(
+                test_seeds={
+                    "seed": args.test_seed,
+                    "episodes": args.test_episodes,
+                    "success_rate": r["success_rate"],
+                    "mean_return": r["mean_return"],
+                }
+            )
+            actor.save(args.output)
     except (ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

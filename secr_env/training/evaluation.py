@@ -6,8 +6,9 @@ import contextlib
 import json
 import math
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -63,30 +64,14 @@ def evaluate(
     import gymnasium as gym
 
     import secr_env  # noqa: F401 - registers the ids
-    from secr_env.policies.trained import MlpActor, shipped_path
 
     if episodes < 1:
         raise ValueError(f"invalid episodes={episodes}: allowed >= 1")
-    if str(model_path) == "shipped":
-        if not env_id:
-            raise ValueError("model 'shipped' needs an env id (--env)")
-        model_path = shipped_path(env_id)
-    path = Path(model_path)
-    if path.suffix == ".npz":
-        actor = MlpActor.load(path)
-        env_id = env_id or actor.metadata.get("env_id")
-        if env_kwargs is None:
-            env_kwargs = dict(actor.metadata.get("env_kwargs") or {})
-
-        def act(obs: np.ndarray) -> np.ndarray:
-            return actor.act(obs)
-
-    else:
-        act = _sb3_actor(path, algo, device, deterministic)
-        cfg = _run_config(path)
-        env_id = env_id or cfg.get("args", {}).get("env")
-        if env_kwargs is None:
-            env_kwargs = dict(cfg.get("args", {}).get("env_kwargs") or {})
+    policy = load_policy(model_path, env_id, algo=algo, device=device, deterministic=deterministic)
+    act, path = policy.act, policy.path
+    env_id = env_id or policy.env_id
+    if env_kwargs is None:
+        env_kwargs = dict(policy.env_kwargs)
     if not env_id:
         raise ValueError(f"no env id given and none recorded with {path}")
     make_kw = {"render_mode": "rgb_array"} if video else {}
@@ -139,20 +124,41 @@ def evaluate(
     }
 
 
-def _sb3_actor(path: Path, algo: str | None, device: str, deterministic: bool):
-    """``obs -> action`` of an SB3 checkpoint, with its frozen VecNormalize statistics."""
-    import pickle
+class LoadedPolicy(NamedTuple):
+    """A saved policy ready to run: ``act(obs) -> action``, the file it came from, and the env
+    id and keyword arguments recorded with it (None / {} if none were)."""
 
-    from secr_env.training.checkpoints import load_model, vecnormalize_path_for
+    act: Callable[[np.ndarray], np.ndarray]
+    path: Path
+    env_id: str | None
+    env_kwargs: dict[str, Any]
+
+
+def load_policy(
+    model_path: str | os.PathLike[str],
+    env_id: str | None = None,
+    *,
+    algo: str | None = None,
+    device: str = "cpu",
+    deterministic: bool = True,
+) -> LoadedPolicy:
+    """Load an SB3 checkpoint (``.zip``, with its frozen VecNormalize statistics), a NumPy
+    policy file (``.npz``) or ``"shipped"`` (the policy shipped for ``env_id``)."""
+    from secr_env.policies.trained import MlpActor, shipped_path
+
+    if str(model_path) == "shipped":
+        if not env_id:
+            raise ValueError("model 'shipped' needs an env id (--env)")
+        model_path = shipped_path(env_id)
+    path = Path(model_path)
+    if path.suffix == ".npz":
+        actor = MlpActor.load(path)
+        meta = actor.metadata
+        return LoadedPolicy(actor.act, path, meta.get("env_id"), dict(meta.get("env_kwargs") or {}))
+    from secr_env.training.checkpoints import load_model, load_vecnormalize_stats
 
     model = load_model(path, algo, device=device)
-    vn_path = vecnormalize_path_for(path)
-    vn = None
-    if vn_path is not None:
-        # Only normalize_obs is needed, which does not touch the pickled venv.
-        with open(vn_path, "rb") as f:
-            vn = pickle.load(f)  # noqa: S301 - our own training output
-        vn.training = False
+    vn = load_vecnormalize_stats(path)
 
     def act(obs: np.ndarray) -> np.ndarray:
         o = obs[None]
@@ -160,7 +166,8 @@ def _sb3_actor(path: Path, algo: str | None, device: str, deterministic: bool):
             o = vn.normalize_obs(o)
         return model.predict(o, deterministic=deterministic)[0][0]
 
-    return act
+    args = _run_config(path).get("args", {})
+    return LoadedPolicy(act, path, args.get("env"), dict(args.get("env_kwargs") or {}))
 
 
 def format_report(r: dict[str, Any]) -> str:

@@ -8,13 +8,11 @@ file is a few hundred kB instead of a few MB and loads without torch.
 from __future__ import annotations
 
 import os
-import pickle
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from secr_env._io import atomic_path
 from secr_env.policies.trained import MlpActor
 
 _ACT_NAMES = {"Tanh": "tanh", "ReLU": "relu"}
@@ -106,22 +104,16 @@ def export_policy(
     The VecNormalize statistics saved next to the checkpoint (see
     :func:`secr_env.training.checkpoints.vecnormalize_path_for`) are included when present.
     """
-    from secr_env.training.checkpoints import load_model, vecnormalize_path_for
+    from secr_env.training.checkpoints import load_model, load_vecnormalize_stats
 
     out = Path(out_path)
     if out.suffix != ".npz":
         raise ValueError(f"invalid out_path={str(out)!r}: allowed a path ending in .npz")
     model = load_model(model_path)
     obs_rms, clip_obs, eps = None, 10.0, 1e-8
-    vn_path = vecnormalize_path_for(model_path)
-    if vn_path is not None:
-        # VecNormalize.load needs a venv; the statistics are plain attributes of the pickle.
-        with open(vn_path, "rb") as f:
-            vn = pickle.load(f)  # noqa: S301 - our own training output
-        if vn.norm_obs:
-            obs_rms, clip_obs, eps = vn.obs_rms, float(vn.clip_obs), float(vn.epsilon)
+    vn = load_vecnormalize_stats(model_path)
+    if vn is not None and vn.norm_obs:
+        obs_rms, clip_obs, eps = vn.obs_rms, float(vn.clip_obs), float(vn.epsilon)
     actor = actor_from_model(model, obs_rms, clip_obs, eps, metadata)
-    with atomic_path(out) as tmp:
-        with open(tmp, "wb") as f:
-            np.savez_compressed(f, **actor.arrays())
+    actor.save(out)
     return actor

@@ -127,6 +127,8 @@ def pretrain_from_scripted(
     dev = model.device
     o = torch.as_tensor(obs, dtype=torch.float32, device=dev)
     a = torch.as_tensor(demos.actions, dtype=torch.float32, device=dev)
+    if not isinstance(model, PPO):  # a tanh-squashed actor cannot reach the bounds
+        a = a.clamp(-0.999, 0.999)
     g = torch.as_tensor(demos.returns, dtype=torch.float32, device=dev)
     policy = model.policy
     if isinstance(model, PPO):
@@ -150,17 +152,12 @@ def pretrain_from_scripted(
         for start in range(0, n, batch_size):
             idx = perm[start : start + batch_size].to(dev)
             ob = o[idx]
+            loss_a = torch.mean((_actor_action(model, ob) - a[idx]) ** 2)
+            loss = loss_a
             if isinstance(model, PPO):
-                mean = policy.get_distribution(ob).distribution.mean
-                v = policy.predict_values(ob).flatten()
-                loss_a = torch.mean((mean - a[idx]) ** 2)
-                loss_v = torch.mean((v - g[idx]) ** 2)
+                loss_v = torch.mean((policy.predict_values(ob).flatten() - g[idx]) ** 2)
                 loss = loss_a + 1e-3 * loss_v  # returns are O(100), actions O(1)
                 v_sum += float(loss_v.detach()) * len(idx)
-            else:
-                pred = policy.actor(ob, deterministic=True)
-                loss_a = torch.mean((pred - a[idx].clamp(-0.999, 0.999)) ** 2)
-                loss = loss_a
             opt.zero_grad()
             loss.backward()
             opt.step()

@@ -86,7 +86,8 @@ def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
     save_model_atomic(model, run_dir / "pretrained_model.zip")
     vn = model.get_vec_normalize_env()
     if vn is not None:
-        save_vecnormalize_atomic(vn, run_dir / "vecnormalize.pkl")
+        # Its own name: the run's vecnormalize.pkl is rewritten at the end of training.
+        save_vecnormalize_atomic(vn, run_dir / "pretrained_vecnormalize.pkl")
 
 
 def run_dir_for(cfg: TrainConfig) -> Path:
