@@ -62,6 +62,25 @@ def test_without_grasp_the_object_falls():
     assert 3.0 < t_end < 5.0  # lost soon after the support is taken away (at 3 s)
 
 
+def test_parked_objects_stay_parked():
+    """Objects not in use float where they are parked (gravity compensation), all episode.
+
+    A regression test: with gravcomp set only at run time, MuJoCo's ngravcomp was 0 and the
+    parked objects fell for ever (20 m after 2 s). Tolerance 1e-9 m: they must not move at all.
+    """
+    env = gym.make("SECR-Grasp-v0", object="cylinder")
+    u = env.unwrapped
+    env.reset(seed=0)
+    assert u.model.ngravcomp >= len(OBJECTS)
+    for _ in range(100):  # 2 s
+        env.step(env.action_space.sample())
+    for name, h in u.objects.items():
+        if name == "cylinder":
+            continue
+        np.testing.assert_allclose(u.data.qpos[h.qpos : h.qpos + 3], h.park_pos, atol=1e-9)
+        np.testing.assert_allclose(u.data.qvel[h.qvel : h.qvel + 6], 0.0, atol=1e-9)
+
+
 def test_random_object_and_randomisation_ranges():
     env = gym.make("SECR-Grasp-v0")
     u = env.unwrapped
