@@ -44,6 +44,13 @@ def check_real(
     return x
 
 
+def check_int(name: str, value: Any, lo: int, label: str = "") -> int:
+    """``value`` as an int >= ``lo`` (bools are refused)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
+        fail(name, value, f"an integer >= {lo}", label)
+    return int(value)
+
+
 def check_choice(name: str, value: Any, choices: Sequence[str], label: str = "") -> Any:
     """``value`` if it is one of ``choices``."""
     if value not in choices:

@@ -187,6 +187,31 @@ def test_invalid_robot_kwargs_raise():
     assert e.unwrapped.metadata["render_fps"] == 100
 
 
+def test_multiccd_false_gives_one_contact_per_convex_pair():
+    """multiccd=False: never two contacts for one disk/object pair; the default does make
+    several (measured along this scripted box grasp: up to 2 per pair)."""
+    import collections
+    import pickle
+
+    from secr_env.policies import GraspPolicy
+
+    most = {}
+    for multiccd in (True, False):
+        env = gym.make("SECR-Grasp-v0", object="box", multiccd=multiccd)
+        env.reset(seed=0)
+        u, pol = env.unwrapped, GraspPolicy.for_object("box", "secr")
+        worst = 0
+        for _ in range(160):
+            env.step(pol.act(u.data.time))
+            pairs = collections.Counter(tuple(c.geom) for c in u.data.contact[: u.data.ncon])
+            worst = max(worst, max(pairs.values(), default=0))
+        most[multiccd] = worst
+    assert most[False] == 1 and most[True] >= 2, most
+    assert pickle.loads(pickle.dumps(u)).model.opt.disableflags == u.model.opt.disableflags
+    with pytest.raises(ValueError, match="multiccd"):
+        gym.make("SECR-Grasp-v0", multiccd="no")
+
+
 def test_control_rate_is_kept_when_the_timestep_changes():
     e = gym.make("SECR-Bend-v0", robot={"timestep_s": 0.004})
     assert e.unwrapped.sim.frame_skip == 5

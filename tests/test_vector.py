@@ -229,8 +229,11 @@ def test_warp_cpu_device_matches_single_envs_without_contacts():
     The first Warp call compiles its kernels (minutes on 2 cores; cached in ~/.cache/warp).
     """
     k = 2
-    vec = BatchedVectorEnv("SECR-Bend-v0", k, backend="warp", backend_options={"device": "cpu"})
-    ref = _sync("SECR-Bend-v0", k)
+    kw = {"multiccd": False}  # no contact here; the same Warp kernels as the grasp test
+    vec = BatchedVectorEnv(
+        "SECR-Bend-v0", k, backend="warp", backend_options={"device": "cpu"}, **kw
+    )
+    ref = _sync("SECR-Bend-v0", k, **kw)
     vec.reset(seed=1)
     ref.reset(seed=1)
     tip = slice(-12, -9)  # tip position block of the Bend observation (then axis, task)
@@ -249,42 +252,90 @@ def test_warp_cpu_device_matches_single_envs_without_contacts():
 
 @warp_only
 @pytest.mark.slow
-def test_warp_cpu_device_grasp_contacts():
-    """Warp in contact: 2 worlds holding a cylinder, from a mid-episode state (C, 100 steps).
+def test_warp_cpu_device_grasp_episode_agrees_step_by_step():
+    """Warp in contact, teacher-forced along a C MuJoCo cylinder grasp (2 worlds, steps 80-200:
+    contact onset, wrap, release at 150, hold), one point per convex pair (multiccd=False).
 
-    In contact MuJoCo Warp does not reproduce C MuJoCo to float32: from the same state its
-    cylinder-cylinder collision (GJK/EPA with multi-contact, in float32) finds 3 contacts where
-    C finds 2, with other depths and normals, and after 2 control steps the tip is 5-13 mm away
-    from C's (measured). What is asserted: the task sees the contacts (valid robot-object geom
-    ids carried back into MjData), the held object stays within 1 mm of C's while the support
-    still holds it, and the float64 time is C's.
+    Every control step starts Warp from C's exact episode state (secr_env.analysis.
+    backend_agreement). Measured on this machine, steps 80-250: tip median 0.3 um, 95th
+    percentile 6 um, max 83 um (at the release impact) over the rows where both found the same
+    contacts; 3 of 340 rows differ in contact count (a grazing contact, |dist| ~ 0, found by one
+    and not the other), with a tip up to 0.36 mm off. Tolerances are those maxima with a margin
+    of about 2.5x (float32 in a stiff chain: a step's rounding is amplified by the solver), and
+    a wrong contact model misses them by orders of magnitude: with multiccd on, Warp's cylinder
+    multi-contact gives a tip median of 0.9 mm and 261 of 340 rows with other contacts.
     """
-    k, kw = 2, {"object": "cylinder"}
-    ref = _sync("SECR-Grasp-v0", k, **kw)
-    ref.reset(seed=20)
-    pol = GraspPolicy.for_object("cylinder", "secr")
-    for _ in range(100):
-        ref.step(np.stack([pol.act(e.unwrapped.data.time) for e in ref.envs]))
-    vec = BatchedVectorEnv(
-        "SECR-Grasp-v0", k, backend="warp", backend_options={"device": "cpu"}, **kw
+    from secr_env.analysis.backend_agreement import measure_agreement
+
+    rep = measure_agreement(
+        "SECR-Grasp-v0",
+        backend="warp",
+        num_envs=2,
+        seed=20,
+        start_step=80,
+        end_step=200,
+        backend_options={"device": "cpu"},
+        object="cylinder",
+        multiccd=False,
     )
-    vec.reset(seed=20)
-    for w, e in zip(vec.worlds, ref.envs, strict=True):
-        state = e.unwrapped.__getstate__()  # the pickling hooks carry the whole episode state
-        w.sim.set_state(state["state"])
-        w._set_task_state(state["task"])
-        w._last_action, w._prev_action = state["last_action"], state["prev_action"]
-    for wv, wr in zip(vec.envs, ref.envs, strict=True):
-        wv.set_wrapper_attr("_elapsed_steps", wr.get_wrapper_attr("_elapsed_steps"))
-    vec.backend.models_changed(range(k))
-    for t in range(2):
-        a = np.stack([pol.act(w.data.time) for w in vec.worlds]).astype(np.float32)
-        got, exp = vec.step(a), ref.step(a)
-        assert got[4]["contacts"].min() >= 1 and exp[4]["contacts"].min() >= 1, t
-        np.testing.assert_allclose(got[4]["object_pos"], exp[4]["object_pos"], atol=1e-3)
-        for w in vec.worlds:
-            geoms = w.data.contact.geom[: w.data.ncon]
-            assert np.all(geoms >= 0) and np.all(geoms < w.model.ngeom)
-            assert np.any(geoms == w.objects["cylinder"].geom)
-        assert np.array_equal(got[4]["time"], exp[4]["time"])  # float64 time, as C MuJoCo
+    s = rep.summary()
+    assert rep.step.size == 2 * 120 and s["rows_in_contact"] >= 0.8 * rep.step.size, s
+    assert s["rows_flags_differ"] == 0, s  # terminated, truncated, is_success
+    assert s["rows_contact_count_differs"] <= 0.05 * rep.step.size, s
+    assert s["tip_err_m_median"] <= 1e-5, s
+    assert s["tip_err_m_max"] <= 2e-4, s
+    assert s["object_err_m_max"] <= 1e-3, s
+    assert s["tip_err_m_max_all_rows"] <= 2e-3, s
+    assert s["reward_err_median"] <= 1e-4, s
+
+
+@warp_only
+def test_warp_warns_about_cylinder_multiccd():
+    with pytest.warns(UserWarning, match="multiccd=False"):
+        vec = BatchedVectorEnv(
+            "SECR-Grasp-v0", 1, backend="warp", backend_options={"device": "cpu"}
+        )
     vec.close()
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        BatchedVectorEnv(
+            "SECR-Grasp-v0",
+            1,
+            backend="warp",
+            backend_options={"device": "cpu"},
+            multiccd=False,
+        ).close()
+
+
+def test_cylinder_multiccd_pairs_are_the_non_adjacent_disks():
+    from secr_env.vector.backends import cylinder_multiccd_pairs
+
+    m = gym.make("SECR-Bend-v0").unwrapped.model
+    pairs = cylinder_multiccd_pairs(m)
+    n = sum(m.geom(g).name.endswith("_shell") for g in range(m.ngeom))
+    assert len(pairs) == n * (n - 1) // 2 - (n - 1)  # adjacent disks are excluded
+    assert cylinder_multiccd_pairs(gym.make("SECR-Bend-v0", multiccd=False).unwrapped.model) == []
+
+
+def test_measure_agreement_rejects_bad_arguments():
+    from secr_env.analysis.backend_agreement import measure_agreement
+
+    with pytest.raises(ValueError, match="object='random'"):
+        measure_agreement(backend="cpu")
+    with pytest.raises(ValueError, match="end_step"):
+        measure_agreement(backend="cpu", object="box", start_step=5, end_step=5)
+    with pytest.raises(ValueError, match="env_id"):
+        measure_agreement("SECR-Bend-v0", backend="cpu", object="box")
+
+
+def test_measure_agreement_cpu_backend_is_exact():
+    """The cpu backend, teacher-forced through contact onset: zero error on every row."""
+    from secr_env.analysis.backend_agreement import measure_agreement
+
+    rep = measure_agreement(backend="cpu", start_step=84, end_step=94, object="cylinder")
+    assert rep.in_contact.any()
+    for name in ("qpos_err", "tip_err_m", "object_err_m", "reward_err"):
+        assert np.all(getattr(rep, name) == 0.0), name
+    assert rep.flags_equal.all() and rep.same_contacts.all()

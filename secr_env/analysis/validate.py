@@ -70,7 +70,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from secr_env._checks import check_choice, check_real, fail
+from secr_env._checks import check_choice, check_int, check_real, fail
 from secr_env._io import atomic_path, write_text_atomic
 from secr_env.analysis.fitting import fit_circle, fit_log_spiral
 from secr_env.model import analytic
@@ -122,12 +122,6 @@ def _check_choice(name: str, value: Any, choices: Sequence[str]) -> str:
 
 def _check_real(name: str, value: Any, lo: float, hi: float, *, lo_open: bool = False) -> float:
     return check_real(name, value, lo, hi, lo_open=lo_open)
-
-
-def _check_int(name: str, value: Any, lo: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
-        raise ValueError(f"invalid {name}={value!r}: allowed an integer >= {lo}")
-    return int(value)
 
 
 def _check_travel(travel: Any) -> tuple[float, float]:
@@ -427,7 +421,7 @@ def run_validation(
     plane = _check_real("plane_angle_deg", plane_angle_deg, -360.0, 360.0)
     contraction_s = _check_choice("contraction", contraction, CONTRACTIONS)
     stiffness_s = _check_choice("stiffness", stiffness, STIFFNESS_LAWS)
-    n = _check_int("n_frames", n_frames, 1)
+    n = check_int("n_frames", n_frames, 1)
     hold = _check_real("settle_s", settle_s, 0.0, 1e5, lo_open=True)
     travel_t = _check_travel(travel)
     if gravity is not None and not isinstance(gravity, bool):

@@ -40,6 +40,12 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         width, height: frame size in pixels.
         camera_name: a camera of the scene (``side_view``, ``front_view``,
             ``perspective_view``).
+        multiccd: MuJoCo's multi-contact convex collision (default True, MuJoCo's default):
+            several contact points per pair of convex geoms (arm disk on object, disk on
+            disk), so a held object does not balance on one point. False sets
+            ``mjDSBL_MULTICCD``: one point per pair. Use False with the ``warp`` vector
+            backend, which agrees with C MuJoCo in contact only then
+            (:class:`~secr_env.vector.backends.WarpBackend`).
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 50}
@@ -56,6 +62,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         scene_hook: SceneHook | None = None,
         scene: str = "scene.xml",
         control_dt_s: float = 0.02,
+        multiccd: bool = True,
     ) -> None:
         if robot is not None and not isinstance(robot, dict):
             raise ValueError(f"invalid robot={robot!r}: allowed a dict of RobotParams fields")
@@ -68,7 +75,10 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             "width": width,
             "height": height,
             "camera_name": camera_name,
+            "multiccd": multiccd,
         }
+        if not isinstance(multiccd, (bool, np.bool_)):
+            raise ValueError(f"invalid multiccd={multiccd!r}: allowed True or False")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"invalid render_mode={render_mode!r}: allowed "
@@ -81,6 +91,8 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             self.params, frame_skip=frame_skip, scene_hook=scene_hook, scene=scene
         )
         self.model = self.sim.model
+        if not multiccd:
+            self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
         self.data = self.sim.data
         self.idx = self.sim.idx
         if camera_name not in [self.model.camera(i).name for i in range(self.model.ncam)]:

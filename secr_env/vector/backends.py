@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -177,6 +178,42 @@ class _HostView:
         return cache[name]
 
 
+_MULTICCD_OFF = int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
+_G = mujoco.mjtGeom
+_CYLINDER_CCD_PARTNERS = (_G.mjGEOM_CYLINDER, _G.mjGEOM_BOX, _G.mjGEOM_MESH, _G.mjGEOM_CAPSULE)
+
+
+def cylinder_multiccd_pairs(model: mujoco.MjModel) -> list[tuple[str, str]]:
+    """Geom pairs that MuJoCo Warp 4.0 collides with its cylinder multi-contact.
+
+    Pairs of a cylinder with a cylinder, box, mesh or capsule on another body that the collision
+    filters (contype/conaffinity, ``<exclude>``) let touch, while multiccd is on. Empty when
+    ``mjDSBL_MULTICCD`` is set.
+    """
+    if model.opt.disableflags & _MULTICCD_OFF:
+        return []
+    excluded = set(model.exclude_signature.tolist())
+    live = [g for g in range(model.ngeom) if model.geom_contype[g] or model.geom_conaffinity[g]]
+    pairs = []
+    for a_i, a in enumerate(live):
+        for b in live[a_i + 1 :]:
+            ta, tb = int(model.geom_type[a]), int(model.geom_type[b])
+            if _G.mjGEOM_CYLINDER not in (ta, tb):
+                continue
+            if ta not in _CYLINDER_CCD_PARTNERS or tb not in _CYLINDER_CCD_PARTNERS:
+                continue
+            ba, bb = int(model.geom_bodyid[a]), int(model.geom_bodyid[b])
+            if ba == bb or ((min(ba, bb) << 16) + max(ba, bb)) in excluded:
+                continue
+            if not (
+                model.geom_contype[a] & model.geom_conaffinity[b]
+                or model.geom_contype[b] & model.geom_conaffinity[a]
+            ):
+                continue
+            pairs.append((model.geom(a).name, model.geom(b).name))
+    return pairs
+
+
 class WarpBackend(PhysicsBackend):
     """MuJoCo Warp on ``device`` (``"cuda:0"``, ``"cpu"``, or None for Warp's default).
 
@@ -188,6 +225,16 @@ class WarpBackend(PhysicsBackend):
     On a CUDA device the ``frame_skip`` physics steps are captured once as a CUDA graph.
     MuJoCo Warp has no warning counters: a world is reported failed when its state is not
     finite, and is then re-stepped serially in C MuJoCo.
+
+    Contacts: with multiccd on (the envs' default) MuJoCo Warp 4.0's multi-contact for
+    cylinders (the arm's disks) finds other contacts than C MuJoCo. Measured on a SECR disk
+    pressed 1.9 mm into the grasp cylinder: C MuJoCo and a brute-force search over separating
+    translations give a depth of 1.94 mm along the rim normal; Warp reports two contacts at
+    0.56 mm along the disk's axis, 73 degrees away (the translation that separates the pair
+    along that axis is 5.2 mm). Along a scripted cylinder grasp the tip then lands 0.9 mm from
+    C's after one control step (median). With ``multiccd=False`` (one point per pair) the
+    median is 0.3 um. Building this backend on a model with such pairs warns
+    (:func:`cylinder_multiccd_pairs`); ``benchmarks/bench_warp_agreement.py`` measures it.
     """
 
     name = "warp"
@@ -224,6 +271,16 @@ class WarpBackend(PhysicsBackend):
         m0, d0 = sims[0].model, sims[0].data
         k = len(sims)
         self._k = k
+        pairs = cylinder_multiccd_pairs(m0)
+        if pairs:
+            warnings.warn(
+                f"backend='warp' with multiccd on and {len(pairs)} cylinder collision pairs "
+                f"(e.g. {pairs[0]}): MuJoCo Warp's cylinder multi-contact finds other contacts "
+                "than C MuJoCo (see WarpBackend); make the envs with multiccd=False for results "
+                "that agree with the cpu backend",
+                UserWarning,
+                stacklevel=3,
+            )
         with wp.ScopedDevice(self.device):
             try:
                 self._m = mjw.put_model(m0, batch_sizes=dict.fromkeys(self.PER_WORLD_FIELDS, k))

@@ -23,6 +23,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
+from secr_env._checks import check_int
 from secr_env.envs.base import RollingDiskEnv
 from secr_env.sim.simulation import Simulation
 from secr_env.vector.backends import BACKENDS, PhysicsBackend, make_backend
@@ -73,10 +74,7 @@ class BatchedVectorEnv(SyncVectorEnv):
         copy: bool = True,
         **env_kwargs: Any,
     ) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
-            raise ValueError(f"invalid num_envs={num_envs!r}: allowed an integer >= 1")
-        if num_envs < 1:
-            raise ValueError(f"invalid num_envs={num_envs!r}: allowed an integer >= 1")
+        num_envs = check_int("num_envs", num_envs, 1)
         if backend not in BACKENDS:
             raise ValueError(f"invalid backend={backend!r}: allowed one of {list(BACKENDS)}")
         if env_kwargs.get("render_mode") is not None:
