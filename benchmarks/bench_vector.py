@@ -32,6 +32,8 @@ from typing import Any
 
 import numpy as np
 
+from secr_env._io import write_text_atomic
+
 
 def _make(mode: str, env_id: str, k: int, kwargs: dict[str, Any], warp_device: str | None):
     import gymnasium as gym
@@ -229,8 +231,7 @@ def main(argv: list[str] | None = None) -> int:
     results["load_after"] = os.getloadavg()
     print(f"load average after: {results['load_after'][0]:.2f}")
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(results, f, indent=2)
+        write_text_atomic(args.json, json.dumps(results, indent=2))
     return 0
 
 

@@ -62,21 +62,26 @@ def test_without_grasp_the_object_falls():
     assert 3.0 < t_end < 5.0  # lost soon after the support is taken away (at 3 s)
 
 
-def test_parked_objects_stay_parked():
-    """Objects not in use float where they are parked (gravity compensation), all episode.
+@pytest.mark.parametrize("obj", OBJECTS)
+def test_parked_objects_stay_parked_and_touch_nothing(obj):
+    """Objects not in use float where they are parked (gravity compensation), touching nothing,
+    through a whole scripted grasp of ``obj`` (they keep their collision filters).
 
     A regression test: with gravcomp set only at run time, MuJoCo's ngravcomp was 0 and the
     parked objects fell for ever (20 m after 2 s). Tolerance 1e-9 m: they must not move at all.
     """
-    env = gym.make("SECR-Grasp-v0", object="cylinder")
+    env = gym.make("SECR-Grasp-v0", object=obj)
     u = env.unwrapped
     env.reset(seed=0)
     assert u.model.ngravcomp >= len(OBJECTS)
-    for _ in range(100):  # 2 s
-        env.step(env.action_space.sample())
-    for name, h in u.objects.items():
-        if name == "cylinder":
-            continue
+    parked = [h for name, h in u.objects.items() if name != obj]
+    parked_geoms = {h.geom for h in parked}
+    pol = GraspPolicy.for_object(obj, "secr")
+    for _ in range(250):
+        env.step(pol.act(u.data.time))
+        touching = {int(g) for c in u.data.contact[: u.data.ncon] for g in c.geom}
+        assert not touching & parked_geoms
+    for h in parked:
         np.testing.assert_allclose(u.data.qpos[h.qpos : h.qpos + 3], h.park_pos, atol=1e-9)
         np.testing.assert_allclose(u.data.qvel[h.qvel : h.qvel + 6], 0.0, atol=1e-9)
 
@@ -90,10 +95,9 @@ def test_random_object_and_randomisation_ranges():
         seen.add(info["object"])
         h = u.objects[info["object"]]
         masses.append(u.model.body_mass[h.body] / h.base_mass)
-        # Only the active object collides; the support holds it at the start.
+        # The support holds the active object at the start, and only it.
         for name, other in u.objects.items():
-            assert u.model.geom_contype[other.geom] == int(name == info["object"])
-        assert u.data.eq_active[h.weld] == 1
+            assert u.data.eq_active[other.weld] == int(name == info["object"])
     assert seen == set(OBJECTS)
     assert MASS_RANGE[0] <= min(masses) and max(masses) <= MASS_RANGE[1]
     assert np.ptp(masses) > 0.1

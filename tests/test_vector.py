@@ -51,6 +51,34 @@ def _grasp_actions(envs: BatchedVectorEnv, rng: np.random.Generator) -> np.ndarr
     return np.asarray(acts, dtype=np.float32)
 
 
+def test_add_info_equals_gymnasiums():
+    """The faster info batching gives gymnasium's result: keys and their order, dtypes, masks,
+    nested dicts, final_obs, worlds missing a key."""
+    vec = BatchedVectorEnv("SECR-Bend-v0", 3)
+    infos = [
+        {"a": 1.5, "b": True, "c": np.arange(3.0), "d": np.float32(2), "e": "x", "n": {"m": 1}},
+        {"b": False, "final_obs": np.ones(2), "a": -2.0, "f": 7},
+        {"c": np.ones(3), "n": {"m": 3, "k": 0.5}, "e": None},
+    ]
+    ours, theirs = {}, {}
+    for i, info in enumerate(infos):
+        ours = vec._add_info(ours, info, i)
+        theirs = gym.vector.VectorEnv._add_info(vec, theirs, info, i)
+    assert list(ours) == list(theirs)
+
+    def same(x, y):
+        if isinstance(x, dict):
+            return list(x) == list(y) and all(same(x[k], y[k]) for k in x)
+        return (
+            x.dtype == y.dtype
+            and x.shape == y.shape
+            and all(np.array_equal(np.asarray(u), np.asarray(v)) for u, v in zip(x, y, strict=True))
+        )
+
+    assert all(same(ours[k], theirs[k]) for k in ours)
+    vec.close()
+
+
 def test_cpu_grasp_episode_with_contacts_is_bit_identical():
     """Grasp episodes (random objects, sizes, masses, poses per world) through release, hold,
     loss of the object (terminated) and the autoreset that follows."""
@@ -216,9 +244,39 @@ warp_only = pytest.mark.skipif(not HAS_WARP, reason="needs secr-env[warp] (mujoc
 
 
 @warp_only
-def test_warp_rejects_per_world_object_choice():
-    with pytest.raises(NotImplementedError, match="object='random'"):
-        BatchedVectorEnv("SECR-Grasp-v0", 2, backend="warp", backend_options={"device": "cpu"})
+def test_warp_rejects_per_world_collision_filters():
+    vec = BatchedVectorEnv(
+        "SECR-Grasp-v0", 2, backend="warp", backend_options={"device": "cpu"}, multiccd=False
+    )
+    vec.worlds[1].model.geom_contype[vec.worlds[1].objects["box"].geom] = 0
+    with pytest.raises(NotImplementedError, match="geom_contype"):
+        vec.backend.models_changed([1])
+    vec.close()
+
+
+@warp_only
+@pytest.mark.slow
+def test_warp_cpu_device_gives_each_world_its_own_object():
+    """object="random" on Warp: 4 worlds, 4 objects (seeds 8-11 draw all four), 3 control
+    steps of the approach (no contact yet) against C; tolerances as the bend test's below."""
+    k = 4
+    vec = BatchedVectorEnv(
+        "SECR-Grasp-v0", k, backend="warp", backend_options={"device": "cpu"}, multiccd=False
+    )
+    ref = _sync("SECR-Grasp-v0", k, multiccd=False)
+    _, info = vec.reset(seed=8)
+    _, info_ref = ref.reset(seed=8)
+    assert list(info["object"]) == list(info_ref["object"])
+    assert len(set(info["object"])) == 4, info["object"]
+    for t in range(3):
+        a = [GraspPolicy.for_object(w.active, "secr").act(w.data.time) for w in vec.worlds]
+        a = np.stack(a).astype(np.float32)
+        got, exp = vec.step(a), ref.step(a)
+        np.testing.assert_allclose(got[0], exp[0], rtol=1e-4, atol=5e-3, err_msg=f"step {t}")
+        np.testing.assert_allclose(got[4]["object_pos"], exp[4]["object_pos"], rtol=0, atol=1e-5)
+        np.testing.assert_allclose(got[4]["tip_pos"], exp[4]["tip_pos"], rtol=0, atol=1e-5)
+    assert vec.serial_fallbacks == 0
+    vec.close()
 
 
 @warp_only
@@ -263,7 +321,7 @@ def test_warp_cpu_device_grasp_episode_agrees_step_by_step():
     and not the other), with a tip up to 0.36 mm off. Tolerances are those maxima with a margin
     of about 2.5x (float32 in a stiff chain: a step's rounding is amplified by the solver), and
     a wrong contact model misses them by orders of magnitude: with multiccd on, Warp's cylinder
-    multi-contact gives a tip median of 0.9 mm and 261 of 340 rows with other contacts.
+    multi-contact gives a tip median of 0.89 mm and 257 of 332 rows with other contacts.
     """
     from secr_env.analysis.backend_agreement import measure_agreement
 

@@ -5,15 +5,18 @@
        duster   120 x 50 x 35 mm, 60 g   (whiteboard duster: felt on a wooden block)
        cylinder radius 30 mm, length 100 mm, 60 g
      Every object's long axis lies along world y, across the bending plane (x-z), so the robot
-     wraps it the way a trunk wraps a log. Objects not in use are parked far away, frozen by
-     gravity compensation and without contacts (the environment switches them). gravcomp="1"
-     here, not only at run time: MuJoCo skips gravity compensation when no body had it at
-     compile time (MjModel.ngravcomp == 0), and the parked objects would fall forever. -->
+     wraps it the way a trunk wraps a log. Objects not in use are parked 1 m from the arm,
+     clear of the floor, frozen by gravity compensation, so they touch nothing; they keep their
+     collision filters (so that MuJoCo Warp, which shares filters between worlds, can give each
+     world its own object). gravcomp="1" here, not only at run time: MuJoCo skips gravity
+     compensation when no body had it at compile time (MjModel.ngravcomp == 0), and the parked
+     objects would fall for ever. -->
 <mujoco model="secr_grasp_scene">
   <include file="scene.xml"/>
   <compiler angle="radian" meshdir="../assets"/>
-  <!-- Several contact points per convex pair (arm disk on object): a single point lets a held
-       object balance on a line and tip out along y. -->
+  <!-- MuJoCo's multi-contact convex collision: several contact points per convex pair (arm
+       disk on object). The environments' multiccd=False turns it off (one point per pair);
+       the README compares the two. -->
   <option>
     <flag multiccd="enable"/>
   </option>

@@ -65,8 +65,9 @@ class AgreementReport:
         return self.contacts_ref > 0
 
     def summary(self) -> dict[str, Any]:
-        """Medians, 95th percentiles and maxima of the errors over the rows in contact with the
-        same contact count, plus the maxima over all rows and the number of mismatches."""
+        """Row counts, and the median, 95th percentile and maximum of each error over two row
+        sets: ``{error}_{stat}`` over the rows in contact where both found the same number of
+        contacts, ``{error}_{stat}_all_rows`` over every row."""
         sel = self.in_contact & self.same_contacts
         out: dict[str, Any] = {
             "rows": int(self.step.size),
@@ -76,11 +77,11 @@ class AgreementReport:
         }
         for name in ("qpos_err", "tip_err_m", "object_err_m", "reward_err"):
             x = getattr(self, name)
-            if sel.any():
-                out[f"{name}_median"] = float(np.median(x[sel]))
-                out[f"{name}_p95"] = float(np.quantile(x[sel], 0.95))
-                out[f"{name}_max"] = float(x[sel].max())
-            out[f"{name}_max_all_rows"] = float(x.max()) if x.size else 0.0
+            for suffix, rows in (("", x[sel]), ("_all_rows", x)):
+                if rows.size:
+                    out[f"{name}_median{suffix}"] = float(np.median(rows))
+                    out[f"{name}_p95{suffix}"] = float(np.quantile(rows, 0.95))
+                    out[f"{name}_max{suffix}"] = float(rows.max())
         return out
 
 

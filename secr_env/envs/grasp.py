@@ -325,7 +325,6 @@ class GraspEnv(RollingDiskEnv):
         h = self.objects[self.active]
         for name, other in self.objects.items():
             on = name == self.active
-            self.model.geom_contype[other.geom] = self.model.geom_conaffinity[other.geom] = int(on)
             self.model.body_gravcomp[other.body] = 0.0 if on else 1.0
         self.model.geom_size[h.geom] = state["size"]
         self.model.body_mass[h.body] = state["mass"]

@@ -36,6 +36,27 @@ def frame_skip_for(control_dt_s: float, timestep_s: float) -> int:
     return n
 
 
+def servo_targets(action: np.ndarray, servo_range_rad: np.ndarray) -> np.ndarray:
+    """Servo angles (rad) for normalised commands ``action`` in [-1, 1] (clipped), linear on
+    each servo's range ``servo_range_rad`` (rad). Shapes (..., 3), elementwise, so a batch of
+    worlds gets the same bits as one world at a time."""
+    return 0.5 * (np.minimum(np.maximum(action, -1.0), 1.0) + 1.0) * servo_range_rad
+
+
+def rate_limited_setpoints(
+    setpoint_rad: np.ndarray,
+    target_rad: np.ndarray,
+    max_step_rad: float | np.ndarray,
+    servo_range_rad: np.ndarray,
+) -> np.ndarray:
+    """Set-points (rad) after one control step from ``setpoint_rad`` towards ``target_rad``:
+    at most ``max_step_rad`` per servo, then inside [0, ``servo_range_rad``]. Shapes (..., 3),
+    elementwise (a batch gives the same bits as one world at a time)."""
+    # np.minimum/np.maximum: np.clip's Python wrapper costs more than the arithmetic here.
+    delta = np.minimum(np.maximum(target_rad - setpoint_rad, -max_step_rad), max_step_rad)
+    return np.minimum(np.maximum(setpoint_rad + delta, 0.0), servo_range_rad)
+
+
 class Simulation:
     """Robot scene, stepped in control steps of ``frame_skip`` physics steps.
 
@@ -83,7 +104,7 @@ class Simulation:
 
     def action_to_angle(self, action: np.ndarray) -> np.ndarray:
         """Map normalised commands in [-1, 1] linearly onto each servo's range, rad, shape (3,)."""
-        return 0.5 * (np.minimum(np.maximum(action, -1.0), 1.0) + 1.0) * self.servo_range_rad
+        return servo_targets(action, self.servo_range_rad)
 
     def step(self, target_rad: np.ndarray) -> bool:
         """Advance one control step towards servo angles ``target_rad`` (rad, shape (3,)).
@@ -109,10 +130,9 @@ class Simulation:
     def next_setpoint(self, target_rad: np.ndarray) -> np.ndarray:
         """The servo set-points (rad, shape (3,)) after one control step towards
         ``target_rad``: the sampled rate limit, then the servo range. Does not change state."""
-        # np.minimum/np.maximum: np.clip's Python wrapper costs more than the arithmetic here.
-        step = self._max_servo_step
-        delta = np.minimum(np.maximum(target_rad - self.setpoint_rad, -step), step)
-        return np.minimum(np.maximum(self.setpoint_rad + delta, 0.0), self.servo_range_rad)
+        return rate_limited_setpoints(
+            self.setpoint_rad, target_rad, self._max_servo_step, self.servo_range_rad
+        )
 
     def check_finite(self) -> bool:
         """Mark the simulation unstable if ``qpos`` or ``qvel`` holds a NaN or inf; returns

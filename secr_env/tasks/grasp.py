@@ -92,12 +92,14 @@ def configure_objects(
 ) -> None:
     """Activate one object at ``pos`` (m, world) held by the support; park the others.
 
-    Parked objects float in place (gravity compensation) without contacts, so switching objects
-    needs no recompilation. Size changes update the collision bounds and inertia too.
+    Parked objects float in place (gravity compensation) 1 m from the arm and clear of the
+    floor, so they touch nothing, and switching objects needs no recompilation. Every object
+    keeps its collision filters: batched backends that share filters between worlds (MuJoCo
+    Warp) can then give each world its own object. Size changes update the collision bounds
+    and inertia too.
     """
     for name, h in objects.items():
         on = name == active
-        model.geom_contype[h.geom] = model.geom_conaffinity[h.geom] = int(on)
         model.body_gravcomp[h.body] = 0.0 if on else 1.0
         data.eq_active[h.weld] = int(on)
         adr = h.qpos

@@ -179,16 +179,16 @@ class _HostView:
 
 
 _MULTICCD_OFF = int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
-_G = mujoco.mjtGeom
-_CYLINDER_CCD_PARTNERS = (_G.mjGEOM_CYLINDER, _G.mjGEOM_BOX, _G.mjGEOM_MESH, _G.mjGEOM_CAPSULE)
+_CYLINDER = int(mujoco.mjtGeom.mjGEOM_CYLINDER)
 
 
 def cylinder_multiccd_pairs(model: mujoco.MjModel) -> list[tuple[str, str]]:
-    """Geom pairs that MuJoCo Warp 4.0 collides with its cylinder multi-contact.
+    """Cylinder-cylinder geom pairs that MuJoCo Warp 4.0 collides with its multi-contact.
 
-    Pairs of a cylinder with a cylinder, box, mesh or capsule on another body that the collision
-    filters (contype/conaffinity, ``<exclude>``) let touch, while multiccd is on. Empty when
-    ``mjDSBL_MULTICCD`` is set.
+    Pairs of cylinders on different bodies that the collision filters (contype/conaffinity,
+    ``<exclude>``) let touch, while multiccd is on (empty when ``mjDSBL_MULTICCD`` is set):
+    the pair type whose contacts Warp gets wrong (:class:`WarpBackend`). Cylinders against
+    boxes and meshes agree with C MuJoCo with multiccd on or off.
     """
     if model.opt.disableflags & _MULTICCD_OFF:
         return []
@@ -197,10 +197,7 @@ def cylinder_multiccd_pairs(model: mujoco.MjModel) -> list[tuple[str, str]]:
     pairs = []
     for a_i, a in enumerate(live):
         for b in live[a_i + 1 :]:
-            ta, tb = int(model.geom_type[a]), int(model.geom_type[b])
-            if _G.mjGEOM_CYLINDER not in (ta, tb):
-                continue
-            if ta not in _CYLINDER_CCD_PARTNERS or tb not in _CYLINDER_CCD_PARTNERS:
+            if model.geom_type[a] != _CYLINDER or model.geom_type[b] != _CYLINDER:
                 continue
             ba, bb = int(model.geom_bodyid[a]), int(model.geom_bodyid[b])
             if ba == bb or ((min(ba, bb) << 16) + max(ba, bb)) in excluded:
@@ -218,23 +215,26 @@ class WarpBackend(PhysicsBackend):
     """MuJoCo Warp on ``device`` (``"cuda:0"``, ``"cpu"``, or None for Warp's default).
 
     All worlds share one device model. Fields the single environment randomises per world
-    (object mass, inertia, size and collision bounds) are batched per world; collision filters
-    (``geom_contype``/``geom_conaffinity``) cannot differ between worlds in MuJoCo Warp, so
-    worlds with different active objects raise ``NotImplementedError``.
+    (object mass, inertia, size, collision bounds and gravity compensation, which parks the
+    objects not in use) are batched per world, so each world can hold its own object. Collision
+    filters (``geom_contype``/``geom_conaffinity``) cannot differ between worlds in MuJoCo Warp;
+    worlds whose filters differ (an edited model) raise ``NotImplementedError``.
 
     On a CUDA device the ``frame_skip`` physics steps are captured once as a CUDA graph.
     MuJoCo Warp has no warning counters: a world is reported failed when its state is not
     finite, and is then re-stepped serially in C MuJoCo.
 
-    Contacts: with multiccd on (the envs' default) MuJoCo Warp 4.0's multi-contact for
-    cylinders (the arm's disks) finds other contacts than C MuJoCo. Measured on a SECR disk
-    pressed 1.9 mm into the grasp cylinder: C MuJoCo and a brute-force search over separating
-    translations give a depth of 1.94 mm along the rim normal; Warp reports two contacts at
-    0.56 mm along the disk's axis, 73 degrees away (the translation that separates the pair
-    along that axis is 5.2 mm). Along a scripted cylinder grasp the tip then lands 0.9 mm from
-    C's after one control step (median). With ``multiccd=False`` (one point per pair) the
-    median is 0.3 um. Building this backend on a model with such pairs warns
-    (:func:`cylinder_multiccd_pairs`); ``benchmarks/bench_warp_agreement.py`` measures it.
+    Contacts: with multiccd on (the envs' default), MuJoCo Warp 4.0's multi-contact for a pair
+    of cylinders (disk on disk, disk on the grasp cylinder) finds other contacts than C MuJoCo.
+    Measured on a SECR disk pressed into the grasp cylinder: C MuJoCo and a brute-force search
+    over separating translations give a depth of 1.94 mm along the rim normal; Warp reports two
+    contacts 0.56 mm deep along the disk's axis, 73 degrees away (separating the pair along
+    that axis takes 5.2 mm). Teacher-forced along a scripted cylinder grasp
+    (:mod:`secr_env.analysis.backend_agreement`), the tip lands 0.89 mm from C's after one
+    control step (median; 257 of 332 steps with other contacts); with ``multiccd=False`` 0.3 um
+    (3 of 340). Box, duster and mouse agree either way (medians 0.2-5 um). Building this
+    backend on a model with cylinder-cylinder pairs and multiccd on warns
+    (:func:`cylinder_multiccd_pairs`); ``benchmarks/bench_warp_agreement.py`` measures it all.
     """
 
     name = "warp"
@@ -274,10 +274,10 @@ class WarpBackend(PhysicsBackend):
         pairs = cylinder_multiccd_pairs(m0)
         if pairs:
             warnings.warn(
-                f"backend='warp' with multiccd on and {len(pairs)} cylinder collision pairs "
-                f"(e.g. {pairs[0]}): MuJoCo Warp's cylinder multi-contact finds other contacts "
-                "than C MuJoCo (see WarpBackend); make the envs with multiccd=False for results "
-                "that agree with the cpu backend",
+                f"backend='warp' with multiccd on and {len(pairs)} cylinder-cylinder collision "
+                f"pairs (e.g. {pairs[0]}): MuJoCo Warp's cylinder multi-contact finds other "
+                "contacts than C MuJoCo (see WarpBackend); make the envs with multiccd=False "
+                "for results that agree with the cpu backend",
                 UserWarning,
                 stacklevel=3,
             )
@@ -310,9 +310,9 @@ class WarpBackend(PhysicsBackend):
             for i, m in enumerate(models[1:], start=1):
                 if not np.array_equal(getattr(m, name), ref):
                     raise NotImplementedError(
-                        f"backend='warp': per-world {name} (world 0 and world {i} differ, e.g. "
-                        "different grasp objects from object='random') is not supported: MuJoCo "
-                        "Warp shares collision filters between worlds; pass a fixed object=..."
+                        f"backend='warp': per-world {name} (world 0 and world {i} differ) is "
+                        "not supported: MuJoCo Warp shares collision filters between worlds; "
+                        "edit every world's model alike"
                     )
         shared = getattr(self._m, self.SHARED_FIELDS[0]).numpy()
         if not np.array_equal(shared, models[0].geom_contype):

@@ -25,7 +25,7 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
 from secr_env._checks import check_int
 from secr_env.envs.base import RollingDiskEnv
-from secr_env.sim.simulation import Simulation
+from secr_env.sim.simulation import Simulation, rate_limited_setpoints, servo_targets
 from secr_env.vector.backends import BACKENDS, PhysicsBackend, make_backend
 
 
@@ -102,18 +102,6 @@ class BatchedVectorEnv(SyncVectorEnv):
             self.worlds.append(u)
         self.sims: list[Simulation] = [w.sim for w in self.worlds]
         self.backend_name = backend
-        if (
-            backend == "warp"
-            and self.num_envs > 1
-            and any(getattr(w, "object_choice", None) == "random" for w in self.worlds)
-        ):
-            super().close()
-            raise NotImplementedError(
-                "backend='warp' does not support per-world object choice (object='random'): "
-                "MuJoCo Warp shares collision filters (geom_contype/geom_conaffinity) between "
-                "worlds; pass a fixed object=... (size, mass and pose are still randomised "
-                "per world)"
-            )
         try:
             self.backend: PhysicsBackend = make_backend(
                 backend, self.sims, **(backend_options or {})
@@ -124,6 +112,8 @@ class BatchedVectorEnv(SyncVectorEnv):
         self.metadata["backend"] = backend
         self._pending: list[_Pending | None] = [None] * self.num_envs
         self._serial_steps = [s.step for s in self.sims]
+        self._servo_range_rad = np.stack([s.servo_range_rad for s in self.sims])
+        self._max_servo_step = np.array([[s._max_servo_step] for s in self.sims])
         for i, s in enumerate(self.sims):
             # Only the physics call is replaced; everything around it is the env's own code.
             s.step = self._commit_fn(i)  # type: ignore[method-assign]
@@ -154,25 +144,52 @@ class BatchedVectorEnv(SyncVectorEnv):
         ids = np.flatnonzero(~self._autoreset_envs)
         if ids.size == 0:
             return
-        nu = self.sims[0].model.nu
-        ctrl = np.empty((ids.size, nu))
-        targets, setpoints = [], []
-        for row, i in enumerate(ids):
-            sim = self.sims[i]
-            # What RollingDiskEnv.step and Simulation.step compute before mj_step (same
-            # arithmetic, so the same bits); a mismatch is caught in the commit and stepped
-            # serially.
-            a = np.asarray(actions[i], dtype=np.float64)
-            a = np.minimum(np.maximum(a, -1.0), 1.0)
-            target = sim.action_to_angle(a)
-            setpoint = sim.next_setpoint(target)
-            ctrl[row] = sim.data.ctrl
-            ctrl[row, sim.idx.actuator] = setpoint
-            targets.append(target)
-            setpoints.append(setpoint)
+        sims = [self.sims[i] for i in ids]
+        # The arithmetic of RollingDiskEnv.step and Simulation.step before mj_step, for all
+        # worlds at once (elementwise, so the same bits); a mismatch is caught in the commit
+        # and stepped serially.
+        a = np.asarray(actions[ids], dtype=np.float64)
+        a = np.minimum(np.maximum(a, -1.0), 1.0)
+        targets = servo_targets(a, self._servo_range_rad[ids])
+        setpoints = rate_limited_setpoints(
+            np.stack([s.setpoint_rad for s in sims]),
+            targets,
+            self._max_servo_step[ids],
+            self._servo_range_rad[ids],
+        )
+        ctrl = np.stack([s.data.ctrl for s in sims])
+        ctrl[:, self.sims[0].idx.actuator] = setpoints
         ok = self.backend.step(ids, ctrl)
         for row, i in enumerate(ids):
             self._pending[i] = _Pending(targets[row], setpoints[row], bool(ok[row]))
+
+    def _add_info(
+        self, vector_infos: dict[str, Any], env_info: dict[str, Any], env_num: int
+    ) -> dict[str, Any]:
+        """gymnasium's ``VectorEnv._add_info`` with the same result (keys, order, dtypes,
+        masks), without allocating a throw-away mask array per key and world (gymnasium's
+        ``dict.get`` default), which was a tenth of the batched step's Python time."""
+        n = self.num_envs
+        for key, value in env_info.items():
+            if key == "final_obs" or isinstance(value, dict):
+                super()._add_info(vector_infos, {key: value}, env_num)  # gymnasium's own path
+                continue
+            array = vector_infos.get(key)
+            if array is None:
+                kind = type(value)
+                if kind in (int, float, bool) or issubclass(kind, np.number):
+                    array = np.zeros(n, dtype=kind)
+                elif isinstance(value, np.ndarray):
+                    array = np.zeros((n, *value.shape), dtype=value.dtype)
+                else:
+                    array = np.full(n, fill_value=None, dtype=object)
+                vector_infos[key] = array
+                mask = vector_infos[f"_{key}"] = np.zeros(n, dtype=np.bool_)
+            else:
+                mask = vector_infos[f"_{key}"]
+            array[env_num] = value
+            mask[env_num] = True
+        return vector_infos
 
     # --- gymnasium API --------------------------------------------------------------------
     def _check_actions(self, actions: Any) -> np.ndarray:
