@@ -1,1 +1,1 @@
-"""Analysis tools: backbone shape fitting and deviation metrics."""
+"""Analysis tools: backbone shape fitting, deviation metrics, batched-backend agreement."""
