@@ -102,6 +102,11 @@ class Simulation:
         self.unstable = False
         mujoco.mj_forward(self.model, self.data)
 
+    @property
+    def max_servo_step_rad(self) -> float:
+        """Largest set-point change per control step (rad): servo speed x control period."""
+        return self._max_servo_step
+
     def action_to_angle(self, action: np.ndarray) -> np.ndarray:
         """Map normalised commands in [-1, 1] linearly onto each servo's range, rad, shape (3,)."""
         return servo_targets(action, self.servo_range_rad)

@@ -113,7 +113,7 @@ class BatchedVectorEnv(SyncVectorEnv):
         self._pending: list[_Pending | None] = [None] * self.num_envs
         self._serial_steps = [s.step for s in self.sims]
         self._servo_range_rad = np.stack([s.servo_range_rad for s in self.sims])
-        self._max_servo_step = np.array([[s._max_servo_step] for s in self.sims])
+        self._max_servo_step = np.array([[s.max_servo_step_rad] for s in self.sims])
         for i, s in enumerate(self.sims):
             # Only the physics call is replaced; everything around it is the env's own code.
             s.step = self._commit_fn(i)  # type: ignore[method-assign]
@@ -168,7 +168,8 @@ class BatchedVectorEnv(SyncVectorEnv):
     ) -> dict[str, Any]:
         """gymnasium's ``VectorEnv._add_info`` with the same result (keys, order, dtypes,
         masks), without allocating a throw-away mask array per key and world (gymnasium's
-        ``dict.get`` default), which was a tenth of the batched step's Python time."""
+        ``dict.get`` default): that was 13 % of the batched step's Python time (cProfile,
+        K = 8 grasp worlds)."""
         n = self.num_envs
         for key, value in env_info.items():
             if key == "final_obs" or isinstance(value, dict):
