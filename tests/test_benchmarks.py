@@ -108,3 +108,22 @@ def test_run_all_writes_report(tmp_path: Path) -> None:
     assert "## Summary" in md and "flexcomp" in md
     # Atomic writes leave no temporary files behind.
     assert sorted(p.name for p in tmp_path.iterdir()) == ["benchmarks.json", "benchmarks.md"]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(
+    importlib.util.find_spec("mujoco_warp") is None, reason="needs secr-env[warp] (mujoco-warp)"
+)
+def test_warp_agreement_benchmark_writes_its_table(tmp_path: Path) -> None:
+    import bench_warp_agreement
+
+    out = tmp_path / "agreement.json"
+    argv = ["--objects", "cylinder", "--multiccd", "false", "--start-step", "84"]
+    assert bench_warp_agreement.main([*argv, "--end-step", "87", "--json", str(out)]) == 0
+    record = json.loads(out.read_text(encoding="utf-8"))
+    (cell,) = record["cells"]
+    assert cell["object"] == "cylinder" and cell["multiccd"] is False
+    assert cell["rows"] == 2 * 3  # 2 worlds x 3 steps
+    assert math.isfinite(cell["tip_err_m_max_all_rows"]) and cell["tip_err_m_max_all_rows"] < 1e-3
+    with pytest.raises(SystemExit):
+        bench_warp_agreement.main(["--multiccd", "maybe"])
