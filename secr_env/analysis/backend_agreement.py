@@ -87,11 +87,8 @@ class AgreementReport:
 
 def _copy_episode_state(src: gym.Env, dst: gym.Env) -> None:
     """Make ``dst`` continue ``src``'s episode: physics, set-points, task and step counter."""
-    s, d = src.unwrapped, dst.unwrapped
-    state = s.__getstate__()  # the pickling hooks carry the whole episode state
-    d.sim.set_state(state["state"])
-    d._set_task_state(state["task"])
-    d._last_action, d._prev_action = state["last_action"], state["prev_action"]
+    # The pickling hooks carry the whole episode state; the step counter lives in TimeLimit.
+    dst.unwrapped._restore_state(src.unwrapped.__getstate__())
     dst.set_wrapper_attr("_elapsed_steps", src.get_wrapper_attr("_elapsed_steps"))
 
 

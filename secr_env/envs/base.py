@@ -316,6 +316,11 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__init__(**state["kwargs"])  # type: ignore[misc]
+        self._restore_state(state)
+
+    def _restore_state(self, state: dict[str, Any]) -> None:
+        """Continue the episode captured by ``__getstate__`` of an env made with the same
+        keyword arguments: physics, set-points, task, random generator and last actions."""
         self.sim.set_state(state["state"])
         self._set_task_state(state["task"])
         if state["rng"] is not None:
