@@ -17,6 +17,7 @@ from secr_env.tasks.grasp import (
     SIZE_RANGE,
     ObjectHandles,
     configure_objects,
+    distance_m,
     object_half_extents,
     release_support,
 )
@@ -199,7 +200,7 @@ class GraspEnv(RollingDiskEnv):
         if not self.released:
             return 0.0
         pos = self.data.xpos[self.objects[self.active].body]
-        return float(np.linalg.norm(pos - self.release_pos))
+        return float(distance_m(pos, self.release_pos))
 
     def _object_z(self) -> float:
         return float(self.data.xpos[self.objects[self.active].body][2])

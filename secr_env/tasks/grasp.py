@@ -133,6 +133,17 @@ def release_support(data: mujoco.MjData, objects: dict[str, ObjectHandles]) -> N
     data.mocap_pos[0] = [0.0, 0.0, _PARK_Z_M]
 
 
+def distance_m(a: np.ndarray, b: np.ndarray) -> np.ndarray | float:
+    """Euclidean distance (m) between points ``a`` and ``b``, shapes (..., 3).
+
+    One formula for one world and for a batch (``np.linalg.norm`` of a single vector goes
+    through BLAS ``dot``, whose rounding can differ from a row-wise sum), so that the batched
+    grasp task gives the single environment's bits.
+    """
+    d = np.asarray(a, dtype=float) - b
+    return np.sqrt(np.sum(d * d, axis=-1))
+
+
 def object_half_extents(model: mujoco.MjModel, h: ObjectHandles) -> np.ndarray:
     """Half extents of the object's bounding box in its body frame, m, shape (3,)."""
     return model.geom_aabb[h.geom, 3:].copy()

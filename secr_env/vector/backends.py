@@ -30,6 +30,7 @@ import mujoco
 import numpy as np
 
 from secr_env.sim.simulation import Simulation
+from secr_env.vector.state import BatchState
 
 _INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 
@@ -74,6 +75,20 @@ class PhysicsBackend:
 
     def write_back(self, i: int) -> None:
         """Copy the stepped world ``i`` (state and derived fields) into its ``MjData``."""
+        raise NotImplementedError
+
+    #: True when the backend keeps the worlds' state between steps (the ``warp`` backend
+    #: under ``task_code="batched"``): the worlds' ``MjData`` are then read only after
+    #: :meth:`models_changed` (a reset) or :meth:`upload`, and the state after a step comes
+    #: from :meth:`batch_state`.
+    resident = False
+
+    def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
+        """Resident backends: take fields ``names`` of worlds ``ids`` from their ``MjData``
+        (the task changed them, e.g. opened the support's clamp)."""
+
+    def batch_state(self) -> BatchState:
+        """The state of all worlds after the last :meth:`step` (resident backends)."""
         raise NotImplementedError
 
     def close(self) -> None:
@@ -178,6 +193,8 @@ class _HostView:
         return cache[name]
 
 
+#: MjData fields that make up a world's state on the device (with ``time`` and ``ctrl``).
+_STATE_FIELDS = ("qpos", "qvel", "act", "qacc_warmstart", "mocap_pos", "mocap_quat", "eq_active")
 _MULTICCD_OFF = int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
 _CYLINDER = int(mujoco.mjtGeom.mjGEOM_CYLINDER)
 
@@ -267,6 +284,8 @@ class WarpBackend(PhysicsBackend):
                 f"(mujoco-warp matching mujoco {mujoco.__version__}, warp-lang); {exc}"
             ) from exc
         self.wp, self.mjw = wp, mjw
+        types = mjw._src.types  # noqa: SLF001 - the contact kinds get_data_into exports
+        self._exported_contacts = int(types.ContactType.CONSTRAINT | types.ContactType.PASSIVE)
         self.device = wp.get_device(device)
         m0, d0 = sims[0].model, sims[0].data
         k = len(sims)
@@ -299,7 +318,8 @@ class WarpBackend(PhysicsBackend):
         self._graph: Any = None
         self._host: _HostView | None = None
         self._stepped = np.zeros(k, dtype=bool)
-        self._time = np.zeros(k)  # float64 time after the step, as C MuJoCo accumulates it
+        self._time = np.array([sim.data.time for sim in sims])  # float64, as C MuJoCo's
+        self._dirty = np.ones(k, dtype=bool)  # resident: state to be read from MjData
         self._upload_models()
 
     # --- model ----------------------------------------------------------------------------
@@ -325,10 +345,6 @@ class WarpBackend(PhysicsBackend):
             host = np.stack([getattr(m, name) for m in models]).astype(like.dtype)
             arr.assign(host.reshape(like.shape))
 
-    def models_changed(self, ids: Sequence[int]) -> None:
-        if len(ids):
-            self._upload_models()
-
     # --- stepping -------------------------------------------------------------------------
     def _gather(self, name: str, ids: np.ndarray, values: np.ndarray | None = None) -> None:
         arr = getattr(self._d, name)
@@ -344,31 +360,39 @@ class WarpBackend(PhysicsBackend):
         for _ in range(self.frame_skip):
             self.mjw.step(self._m, self._d)
 
+    def models_changed(self, ids: Sequence[int]) -> None:
+        if len(ids):
+            self._upload_models()
+            self._dirty[np.asarray(ids, dtype=int)] = True
+
+    def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
+        with self.wp.ScopedDevice(self.device):
+            for name in names:
+                self._gather(name, np.asarray(ids, dtype=int))
+
     def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
         wp = self.wp
         with wp.ScopedDevice(self.device):
-            for name in (
-                "qpos",
-                "qvel",
-                "act",
-                "qacc_warmstart",
-                "mocap_pos",
-                "mocap_quat",
-                "eq_active",
-            ):
-                self._gather(name, ids)
+            # Resident: the device holds every world's state; only worlds reset since the
+            # last step are read from their MjData.
+            fresh = ids[self._dirty[ids]] if self.resident else ids
+            if fresh.size:
+                for name in _STATE_FIELDS:
+                    self._gather(name, fresh)
+                self._time[fresh] = [self.sims[i].data.time for i in fresh]
+                self._dirty[fresh] = False
             self._gather("ctrl", ids, ctrl)
             t = self._d.time.numpy()
-            t[ids] = [self.sims[i].data.time for i in ids]
+            t[ids] = self._time[ids]
             self._d.time.assign(t)
             # Warp keeps time in float32; the tasks compare time with thresholds (release at
-            # grasp_time_s), so the world gets C MuJoCo's float64 sum back instead.
+            # grasp_time_s), so the worlds get C MuJoCo's float64 sum instead (the same adds
+            # in the same order as mj_step's, one world or all at once).
             dt = float(self.sims[0].model.opt.timestep)
-            for i in ids:
-                ti = float(self.sims[i].data.time)
-                for _ in range(self.frame_skip):
-                    ti += dt
-                self._time[i] = ti
+            ti = self._time[ids]
+            for _ in range(self.frame_skip):
+                ti = ti + dt
+            self._time[ids] = ti
             if self.device.is_cuda:
                 if self._graph is None:
                     with wp.ScopedCapture() as cap:
@@ -384,6 +408,44 @@ class WarpBackend(PhysicsBackend):
         self._stepped[ids] = True
         self._host = _HostView(self._d, wp.array)
         return ok
+
+    def batch_state(self) -> BatchState:
+        h = self._host
+        if h is None:
+            raise RuntimeError("batch_state() before the first step")
+        k = self._k
+        c = h.contact
+        # As mujoco_warp.get_data_into exports them: the contacts of the constraint and
+        # passive types, within the buffer.
+        nacon = min(int(h.nacon.numpy()[0]), c.worldid.shape[0])
+        kind = c.type.numpy()[:nacon]
+        keep = (kind & self._exported_contacts) != 0
+        world = c.worldid.numpy()[:nacon][keep]
+        order = np.argsort(world, kind="stable")
+        world = world[order].astype(np.int64)
+        geom = c.geom.numpy()[:nacon][keep][order].astype(np.int64)
+        adr = c.efc_address.numpy()[:nacon, 0][keep][order]
+        efc_force = h.efc.force.numpy()
+        normal = np.where(adr >= 0, efc_force[world, np.maximum(adr, 0)], 0.0)
+
+        def f64(name: str, *shape: int) -> np.ndarray:
+            return getattr(h, name).numpy().astype(np.float64).reshape(k, *shape)
+
+        m = self.sims[0].model
+        return BatchState(
+            time=self._time.copy(),
+            qpos=f64("qpos", m.nq),
+            qvel=f64("qvel", m.nv),
+            xpos=f64("xpos", m.nbody, 3),
+            xquat=f64("xquat", m.nbody, 4),
+            site_xpos=f64("site_xpos", m.nsite, 3),
+            site_xmat=f64("site_xmat", m.nsite, 9),
+            ten_length=f64("ten_length", m.ntendon),
+            actuator_force=f64("actuator_force", m.nu),
+            contact_world=world,
+            contact_geom=geom,
+            contact_normal_force=normal.astype(np.float64),
+        )
 
     def write_back(self, i: int) -> None:
         if not self._stepped[i]:

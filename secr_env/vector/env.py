@@ -25,8 +25,16 @@ from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
 from secr_env._checks import check_int
 from secr_env.envs.base import RollingDiskEnv
+from secr_env.envs.grasp import GraspEnv
 from secr_env.sim.simulation import Simulation, rate_limited_setpoints, servo_targets
+from secr_env.tasks.grasp import release_support
 from secr_env.vector.backends import BACKENDS, PhysicsBackend, make_backend
+from secr_env.vector.grasp import BatchedGraspTask
+from secr_env.vector.state import BatchState
+
+#: Values of ``task_code``: the single env's own task code on each world, or the vectorised
+#: task (the grasp task only).
+TASK_CODES = ("per_world", "batched")
 
 
 class _Pending:
@@ -49,6 +57,17 @@ class BatchedVectorEnv(SyncVectorEnv):
         backend_options: for ``"cpu"``: ``nthread`` (default all cores); for ``"warp"``:
             ``device`` (e.g. ``"cuda:0"``, ``"cpu"``), ``nconmax``, ``njmax`` (per world).
         copy: return copies of the batched observations (as ``SyncVectorEnv``).
+        task_code: ``"per_world"`` (default): each world's step (observation, reward,
+            termination, ``info``) is the single environment's own code, for every task.
+            ``"batched"``: the grasp task vectorised over the worlds
+            (:class:`~secr_env.vector.grasp.BatchedGraspTask`), with the same results; resets
+            stay the single env's code. On ``warp`` the state then stays on the device
+            between steps and only arrays for all worlds cross to the host, which is what a
+            GPU needs to run thousands of worlds (per world and step the host work falls from
+            the single env's ~300 us to a few us; README, "Batched simulation"). There a
+            world whose state turns non-finite ends its episode as a diverged single env does
+            (truncated, ``info["sim_unstable"]``) instead of being re-stepped in C MuJoCo, and
+            ``worlds[i].data`` holds world ``i``'s reset state, not its current one.
         **env_kwargs: keyword arguments of ``gym.make`` for every world (``max_episode_steps``,
             ``object``, ``robot``, reward weights, ...).
 
@@ -72,9 +91,12 @@ class BatchedVectorEnv(SyncVectorEnv):
         backend: str = "cpu",
         backend_options: dict[str, Any] | None = None,
         copy: bool = True,
+        task_code: str = "per_world",
         **env_kwargs: Any,
     ) -> None:
         num_envs = check_int("num_envs", num_envs, 1)
+        if task_code not in TASK_CODES:
+            raise ValueError(f"invalid task_code={task_code!r}: allowed one of {list(TASK_CODES)}")
         if backend not in BACKENDS:
             raise ValueError(f"invalid backend={backend!r}: allowed one of {list(BACKENDS)}")
         if env_kwargs.get("render_mode") is not None:
@@ -100,6 +122,17 @@ class BatchedVectorEnv(SyncVectorEnv):
                     f"invalid env_id={env_id!r}: allowed a secr_env rolling-disk environment"
                 )
             self.worlds.append(u)
+        self.task_code = task_code
+        self._task: BatchedGraspTask | None = None
+        if task_code == "batched":
+            if not isinstance(self.worlds[0], GraspEnv):
+                super().close()
+                raise NotImplementedError(
+                    f"task_code='batched' for {env_id}: the vectorised task code exists for "
+                    "the grasp task only (SECR-Grasp-v0, CCECR-Grasp-v0); use "
+                    "task_code='per_world'"
+                )
+            self._task = BatchedGraspTask(self.worlds, _time_limit(self.envs[0]))
         self.sims: list[Simulation] = [w.sim for w in self.worlds]
         self.backend_name = backend
         try:
@@ -110,6 +143,9 @@ class BatchedVectorEnv(SyncVectorEnv):
             super().close()
             raise
         self.metadata["backend"] = backend
+        self.backend.resident = self._task is not None and backend == "warp"
+        self._setpoints = np.zeros((self.num_envs, 3))
+        self._ctrl = np.stack([s.data.ctrl for s in self.sims])
         self._pending: list[_Pending | None] = [None] * self.num_envs
         self._serial_steps = [s.step for s in self.sims]
         self._servo_range_rad = np.stack([s.servo_range_rad for s in self.sims])
@@ -211,6 +247,8 @@ class BatchedVectorEnv(SyncVectorEnv):
             actions: shape (K, 3), finite; clipped to [-1, 1] per world as in the single env.
         """
         a = self._check_actions(actions)
+        if self._task is not None:
+            return self._step_batched_task(a)
         resetting = np.flatnonzero(self._autoreset_envs)
         try:
             self._batched_physics(a)
@@ -232,8 +270,85 @@ class BatchedVectorEnv(SyncVectorEnv):
             mask = np.asarray(options["reset_mask"])
         result = super().reset(seed=seed, options=options)
         ids = np.arange(self.num_envs) if mask is None else np.flatnonzero(mask)
+        for i in ids:
+            self._world_was_reset(int(i))
         self.backend.models_changed(ids)
         return result
+
+    def _world_was_reset(self, i: int) -> None:
+        self._setpoints[i] = self.sims[i].setpoint_rad
+        self._ctrl[i] = self.sims[i].data.ctrl
+        if self._task is not None:
+            self._task.load_world(i, self.worlds[i])  # type: ignore[arg-type]
+
+    # --- task_code="batched" --------------------------------------------------------------
+    def _physics_for_task(
+        self, ids: np.ndarray, a: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, BatchState]:
+        """Step worlds ``ids``; returns their set-points, which diverged, and the state."""
+        targets = servo_targets(a, self._servo_range_rad[ids])
+        setpoints = rate_limited_setpoints(
+            self._setpoints[ids], targets, self._max_servo_step[ids], self._servo_range_rad[ids]
+        )
+        self._ctrl[ids[:, None], self.sims[0].idx.actuator] = setpoints
+        ok = self.backend.step(ids, self._ctrl[ids])
+        if self.backend.resident:
+            unstable = ~ok
+            state = self.backend.batch_state()
+        else:
+            # Each world's commit: the batched result, or the serial step where it failed.
+            for row, i in enumerate(ids):
+                self._pending[i] = _Pending(targets[row], setpoints[row], bool(ok[row]))
+            try:
+                unstable = np.array([self.sims[i].step(targets[r]) for r, i in enumerate(ids)])
+            finally:
+                self._pending = [None] * self.num_envs
+            setpoints = np.stack([self.sims[i].setpoint_rad for i in ids])
+            state = BatchState.from_datas([s.data for s in self.sims])
+        self._setpoints[ids] = setpoints
+        return setpoints, unstable, state
+
+    def _step_batched_task(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        task = self._task
+        assert task is not None
+        k = self.num_envs
+        obs = np.zeros((k, *self.single_observation_space.shape), dtype=np.float32)
+        rewards = np.zeros(k)
+        terminated = np.zeros(k, dtype=bool)
+        truncated = np.zeros(k, dtype=bool)
+        infos: dict[str, Any] = {}
+        resetting = np.flatnonzero(self._autoreset_envs)
+        ids = np.flatnonzero(~self._autoreset_envs)
+        if ids.size:
+            a = np.minimum(np.maximum(np.asarray(actions[ids], dtype=np.float64), -1.0), 1.0)
+            setpoints, unstable, state = self._physics_for_task(ids, a)
+            release = task.releasing(ids[~unstable], state.time)
+            for i in release:
+                release_support(self.sims[i].data, self.worlds[i].objects)  # type: ignore[attr-defined]
+            if release.size:
+                self.backend.upload(release, ("eq_active", "mocap_pos"))
+            o, r, te, tr, step_info = task.step(ids, state, a, setpoints, unstable, release)
+            obs[ids], rewards[ids], terminated[ids], truncated[ids] = o, r, te, tr
+            for key, value in step_info.items():
+                value = np.asarray(value)
+                if value.dtype == object:
+                    full = np.full((k, *value.shape[1:]), None, dtype=object)
+                else:
+                    full = np.zeros((k, *value.shape[1:]), dtype=value.dtype)
+                full[ids] = value
+                mask = np.zeros(k, dtype=np.bool_)
+                mask[ids] = True
+                infos[key], infos[f"_{key}"] = full, mask
+        for i in resetting:
+            o_i, info_i = self.envs[i].reset()
+            self._world_was_reset(int(i))
+            obs[i] = o_i
+            infos = self._add_info(infos, info_i, int(i))
+        self.backend.models_changed(resetting)
+        self._autoreset_envs = np.logical_or(terminated, truncated)
+        return (obs, rewards, terminated, truncated, infos)
 
     def render(self) -> None:
         raise NotImplementedError(
@@ -245,3 +360,12 @@ class BatchedVectorEnv(SyncVectorEnv):
         if getattr(self, "backend", None) is not None:
             self.backend.close()
         super().close_extras(**kwargs)
+
+
+def _time_limit(env: gym.Env) -> int | None:
+    """``max_episode_steps`` of the ``TimeLimit`` wrapper in ``env``'s chain, or None."""
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, gym.wrappers.TimeLimit):
+            return int(env._max_episode_steps)
+        env = env.env
+    return None

@@ -1,0 +1,77 @@
+"""The physics state of K worlds after a control step, as host arrays for batched task code.
+
+:class:`BatchState` holds what the tasks read from ``MjData`` (positions, velocities, frames,
+tendon lengths, actuator forces, contacts), stacked over worlds in C MuJoCo's layout and in
+float64. The ``cpu`` backend fills it from each world's ``MjData``
+(:meth:`BatchState.from_datas`); the ``warp`` backend from its device arrays, one host copy per
+field for all worlds (:meth:`~secr_env.vector.backends.WarpBackend.batch_state`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+
+@dataclass
+class BatchState:
+    """State of K worlds; first axis the world. Positions in m, velocities in SI units.
+
+    Attributes:
+        time: simulation time, s, (K,).
+        qpos, qvel: (K, nq), (K, nv).
+        xpos, xquat: body frames in the world, (K, nbody, 3), (K, nbody, 4).
+        site_xpos, site_xmat: site frames, (K, nsite, 3), (K, nsite, 9) (row-major 3x3).
+        ten_length: tendon lengths, m, (K, ntendon).
+        actuator_force: actuator forces (here joint torques, N m), (K, nu).
+        contact_world: world of each contact, int, (n,), ascending; within a world the
+            contacts keep MuJoCo's order.
+        contact_geom: the two geoms of each contact, int, (n, 2).
+        contact_normal_force: normal force of each contact, N, (n,); 0 for contacts that are
+            not in the constraint solver (as ``mj_contactForce`` gives).
+    """
+
+    time: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
+    xpos: np.ndarray
+    xquat: np.ndarray
+    site_xpos: np.ndarray
+    site_xmat: np.ndarray
+    ten_length: np.ndarray
+    actuator_force: np.ndarray
+    contact_world: np.ndarray
+    contact_geom: np.ndarray
+    contact_normal_force: np.ndarray
+
+    @classmethod
+    def from_datas(cls, datas: Sequence[mujoco.MjData]) -> BatchState:
+        """Stack the worlds' ``MjData`` (elliptic friction cones: the normal force is the
+        first row of a contact's constraint force)."""
+        worlds, geoms, forces = [], [], []
+        for w, d in enumerate(datas):
+            n = d.ncon
+            if not n:
+                continue
+            c = d.contact
+            adr = c.efc_address
+            worlds.append(np.full(n, w))
+            geoms.append(np.stack([c.geom1, c.geom2], axis=1))
+            forces.append(np.where(adr >= 0, d.efc_force[np.maximum(adr, 0)], 0.0))
+        return cls(
+            time=np.array([d.time for d in datas]),
+            qpos=np.stack([d.qpos for d in datas]),
+            qvel=np.stack([d.qvel for d in datas]),
+            xpos=np.stack([d.xpos for d in datas]),
+            xquat=np.stack([d.xquat for d in datas]),
+            site_xpos=np.stack([d.site_xpos for d in datas]),
+            site_xmat=np.stack([d.site_xmat for d in datas]),
+            ten_length=np.stack([d.ten_length for d in datas]),
+            actuator_force=np.stack([d.actuator_force for d in datas]),
+            contact_world=np.concatenate(worlds) if worlds else np.zeros(0, dtype=int),
+            contact_geom=np.concatenate(geoms) if geoms else np.zeros((0, 2), dtype=int),
+            contact_normal_force=np.concatenate(forces) if forces else np.zeros(0),
+        )
