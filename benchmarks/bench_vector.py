@@ -1,14 +1,17 @@
 """Environment steps per second against the number of worlds K, per vectorisation.
 
     PYTHONPATH=. python benchmarks/bench_vector.py [--env SECR-Grasp-v0] [--ks 1,2,4,8]
-        [--modes single,sync,async,subproc,cpu,warp] [--steps 150] [--rounds 3]
+        [--modes single,sync,async,subproc,cpu,warp,cpu-batched,warp-batched]
+        [--steps 150] [--rounds 3]
         [--warp-device cuda:0] [--env-kwargs JSON] [--json FILE]
 
 Modes: ``single`` one process, one env (the baseline, K ignored); ``sync`` gymnasium
 SyncVectorEnv; ``async`` gymnasium AsyncVectorEnv (one process per env); ``subproc``
 stable-baselines3 SubprocVecEnv (forkserver); ``cpu`` BatchedVectorEnv on mujoco.batch with all
 cores; ``warp`` BatchedVectorEnv on MuJoCo Warp (``--warp-device``, default ``cuda:0`` when Warp
-sees a GPU, else skipped unless ``--warp-device cpu``).
+sees a GPU, else skipped unless ``--warp-device cpu``). ``cpu-batched`` and ``warp-batched`` are
+those backends with ``task_code="batched"`` (the grasp task vectorised over worlds; grasp ids
+only).
 
 Each measurement steps ``--steps`` vector steps of uniform random actions (autoresets included)
 after a warm-up, takes the best of ``--rounds`` rounds, and reports ``K * steps / seconds``. The
@@ -16,8 +19,12 @@ load average is printed with the results: on a shared machine read them relative
 
 On a GPU machine (``pip install -e ".[warp]"``, CUDA driver present)::
 
-    PYTHONPATH=. python benchmarks/bench_vector.py --env SECR-Bend-v0 \\
-        --modes single,cpu,warp --ks 64,256,1024,4096 --warp-device cuda:0
+    PYTHONPATH=. python benchmarks/bench_vector.py --env SECR-Grasp-v0 \\
+        --env-kwargs '{"multiccd": false}' --modes single,cpu-batched,warp-batched \\
+        --ks 64,256,1024,4096 --warp-device cuda:0 --host-accounting 1024
+
+``--host-accounting K`` splits the CPU time of a batched step of K worlds into the physics call
+(``mujoco.batch`` or the Warp kernels) and the host's rest, per task code.
 """
 
 from __future__ import annotations
@@ -56,11 +63,12 @@ def _make(mode: str, env_id: str, k: int, kwargs: dict[str, Any], warp_device: s
         return SubprocVecEnv(
             [lambda: gym.make(qualified, **kwargs) for _ in range(k)], start_method="forkserver"
         )
-    if mode == "cpu":
-        return BatchedVectorEnv(env_id, k, backend="cpu", **kwargs)
-    if mode == "warp":
+    backend, _, task = mode.partition("-")
+    if backend in ("cpu", "warp") and task in ("", "batched"):
+        options = {"device": warp_device} if backend == "warp" else None
+        task_code = "batched" if task else "per_world"
         return BatchedVectorEnv(
-            env_id, k, backend="warp", backend_options={"device": warp_device}, **kwargs
+            env_id, k, backend=backend, backend_options=options, task_code=task_code, **kwargs
         )
     raise ValueError(f"invalid mode={mode!r}")
 
@@ -151,11 +159,70 @@ def cpu_accounting(env_id: str, k: int, steps: int, kwargs: dict[str, Any]) -> d
     }
 
 
+def host_accounting(
+    env_id: str,
+    k: int,
+    steps: int,
+    kwargs: dict[str, Any],
+    backend: str,
+    task_code: str,
+    warp_device: str | None = None,
+) -> dict[str, float]:
+    """CPU seconds per world step of a batched env, split into physics and the host's rest.
+
+    Physics is the backend's step on one thread (``cpu``: ``mujoco.batch`` and reading each
+    world's state into it) or the Warp kernels (``warp``,
+    ``mujoco_warp.step`` calls; on a GPU they only launch and the wait is outside them, so
+    the split is meaningful on Warp's CPU device). The rest is everything else a vector step
+    does on the host: set-points, copies, the task code, ``info``, autoresets. Times are
+    ``time.thread_time``, which a busy machine barely inflates.
+    """
+    import secr_env  # noqa: F401
+    from secr_env.vector import BatchedVectorEnv
+
+    rng = np.random.default_rng(0)
+    acts = rng.uniform(-1, 1, (steps, k, 3)).astype(np.float32)
+    options: dict[str, Any] = {"nthread": 1} if backend == "cpu" else {"device": warp_device}
+    vec = BatchedVectorEnv(
+        env_id, k, backend=backend, backend_options=options, task_code=task_code, **kwargs
+    )
+    vec.reset(seed=0)
+    for a in acts[:3]:  # warm-up: Warp kernel loading, first uploads
+        vec.step(a)
+    inner = [0.0]
+    # cpu: the backend's step (mujoco.batch, and its per-world state reads); warp: the kernels.
+    name = "_substeps" if backend == "warp" else "step"
+    raw = getattr(vec.backend, name)
+
+    def timed(*args: Any) -> Any:
+        t = time.thread_time()
+        try:
+            return raw(*args)
+        finally:
+            inner[0] += time.thread_time() - t
+
+    setattr(vec.backend, name, timed)
+    t0 = time.thread_time()
+    for a in acts:
+        vec.step(a)
+    total = (time.thread_time() - t0) / (steps * k)
+    vec.close()
+    phys = inner[0] / (steps * k)
+    return {"physics_cpu_s_per_step": phys, "rest_cpu_s_per_step": total - phys}
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--env", default="SECR-Grasp-v0")
     p.add_argument("--ks", default="1,2,4,8", help="comma-separated numbers of worlds")
     p.add_argument("--modes", default="single,sync,async,subproc,cpu,warp")
+    p.add_argument(
+        "--host-accounting",
+        type=int,
+        default=0,
+        metavar="K",
+        help="also split a batched step's CPU time for K worlds per backend and task code",
+    )
     p.add_argument("--steps", type=int, default=150, help="vector steps per round")
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--warp-device", default=None, help="cuda:0, cpu; default: cuda:0 if any")
@@ -173,7 +240,7 @@ def main(argv: list[str] | None = None) -> int:
     modes = args.modes.split(",")
     kwargs = json.loads(args.env_kwargs)
     warp_device = args.warp_device
-    if "warp" in modes and warp_device is None:
+    if any(m.startswith("warp") for m in modes) and warp_device is None:
         try:
             import warp as wp
 
@@ -182,7 +249,7 @@ def main(argv: list[str] | None = None) -> int:
             warp_device = None
         if warp_device is None:
             print("warp: no CUDA device (pass --warp-device cpu to time Warp's CPU device)")
-            modes = [m for m in modes if m != "warp"]
+            modes = [m for m in modes if not m.startswith("warp")]
     import mujoco
 
     results: dict[str, Any] = {
@@ -195,7 +262,7 @@ def main(argv: list[str] | None = None) -> int:
         "steps_per_s": {},
     }
     print(f"{args.env}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
-    print(f"{'mode':>8} " + " ".join(f"{'K=' + str(k):>10}" for k in ks))
+    print(f"{'mode':>12} " + " ".join(f"{'K=' + str(k):>10}" for k in ks))
     for mode in modes:
         row: dict[str, float | str] = {}
         for k in [1] if mode == "single" else ks:
@@ -211,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
         results["steps_per_s"][mode] = row
         cells = [row.get(str(k), row.get("1") if mode == "single" else "") for k in ks]
         print(
-            f"{mode:>8} "
+            f"{mode:>12} "
             + " ".join(f"{c:>10.0f}" if isinstance(c, float) else f"{'-':>10}" for c in cells),
             flush=True,
         )
@@ -228,6 +295,27 @@ def main(argv: list[str] | None = None) -> int:
             f"{acc['batch_rest_cpu_s_per_step'] * 1e6:.0f} us; estimated cpu-backend speed-up "
             f"on 2 free cores {acc['estimated_speedup_2_cores']:.2f}x"
         )
+    if args.host_accounting:
+        k = args.host_accounting
+        acc_rows: dict[str, dict[str, float]] = {}
+        backends = ["cpu"] + (["warp"] if warp_device is not None else [])
+        for backend in backends:
+            for task_code in ("per_world", "batched"):
+                try:
+                    row = host_accounting(
+                        args.env, k, args.steps, kwargs, backend, task_code, warp_device
+                    )
+                except NotImplementedError as exc:
+                    print(f"  host accounting {backend}/{task_code}: {exc}")
+                    continue
+                acc_rows[f"{backend}/{task_code}"] = row
+                print(
+                    f"CPU time per world step, K={k}, {backend}/{task_code}: physics "
+                    f"{row['physics_cpu_s_per_step'] * 1e6:.1f} us, host rest "
+                    f"{row['rest_cpu_s_per_step'] * 1e6:.1f} us",
+                    flush=True,
+                )
+        results["host_accounting"] = {"k": k, **acc_rows}
     results["load_after"] = os.getloadavg()
     print(f"load average after: {results['load_after'][0]:.2f}")
     if args.json:
