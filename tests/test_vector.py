@@ -154,6 +154,87 @@ def test_cpu_divergence_falls_back_to_the_single_env_code():
     ref.close()
 
 
+def _scripted_from_info(info: dict, rng: np.random.Generator, variant: str) -> np.ndarray:
+    """The scripted grasp of each world's object at its time (both read from ``info``, so the
+    worlds' envs are not read), plus noise of std 0.02 on every servo."""
+    acts = [
+        GraspPolicy.for_object(obj, variant).act(t) + rng.normal(0.0, 0.02, 3)
+        for obj, t in zip(info["object"], info["time"], strict=True)
+    ]
+    return np.asarray(acts, dtype=np.float32)
+
+
+# Short episodes (release at 1.5 s) so that each run covers wrap, release, hold, loss and the
+# autoreset; the second case ends its episodes by the time limit (truncation) instead.
+BATCHED_CASES = [
+    ("SECR-Grasp-v0", {"grasp_time_s": 1.5, "hold_time_s": 1.0, "max_episode_steps": 150}, 300),
+    ("SECR-Grasp-v0", {"observation": "object", "max_episode_steps": 60}, 130),
+    ("CCECR-Grasp-v0", {"grasp_time_s": 1.5, "hold_time_s": 1.0, "w_control": 0.5}, 200),
+]
+
+
+@pytest.mark.parametrize(("env_id", "kwargs", "steps"), BATCHED_CASES)
+def test_cpu_batched_task_code_is_bit_identical(env_id, kwargs, steps):
+    """task_code="batched" (the grasp task vectorised over worlds) against K separate single
+    envs: observations, rewards, terminated, truncated and every info entry bit for bit."""
+    k = 3
+    variant = "ccecr" if env_id.startswith("CCECR") else "secr"
+    vec = BatchedVectorEnv(env_id, k, backend="cpu", task_code="batched", **kwargs)
+    ref = _sync(env_id, k, **kwargs)
+    got_reset, (obs_ref, info) = vec.reset(seed=3), ref.reset(seed=3)
+    assert np.array_equal(got_reset[0], obs_ref)
+    rng = np.random.default_rng(0)
+    seen = dict.fromkeys(("contact", "success", "ended", "autoreset"), 0)
+    for t in range(steps):
+        a = _scripted_from_info(info, rng, variant)
+        got, exp = vec.step(a), ref.step(a)
+        _assert_same_step(got, exp, t)
+        info = exp[4]
+        seen["contact"] += int(np.sum(info["contacts"] > 0))
+        seen["success"] += int(np.sum(info["is_success"]))
+        seen["ended"] += int(np.sum(exp[2] | exp[3]))
+        seen["autoreset"] += int(np.sum(info["time"] == 0.0))
+    if kwargs.get("observation") != "object":
+        assert seen["contact"] > 0 and seen["success"] > 0, seen
+    assert seen["ended"] >= k and seen["autoreset"] >= k, seen
+    assert vec.serial_fallbacks == 0
+    vec.close()
+    ref.close()
+
+
+def test_cpu_batched_task_code_divergence_is_the_single_envs():
+    """A world that blows up: the serial fallback, then the vectorised task reports it as the
+    single env does (sim_unstable, truncated, reward 0), then the autoreset."""
+    k = 2
+    vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu", task_code="batched")
+    ref = _sync("SECR-Grasp-v0", k)
+    vec.reset(seed=0)
+    ref.reset(seed=0)
+    for envs in (vec.worlds, [e.unwrapped for e in ref.envs]):
+        envs[1].data.qvel[:] = 1e12
+    a = np.zeros((k, 3))
+    got, exp = vec.step(a), ref.step(a)
+    _assert_same_step(got, exp, 0)
+    assert list(got[3]) == [False, True] and bool(got[4]["sim_unstable"][1])
+    assert vec.serial_fallbacks == 1
+    for t in range(1, 4):
+        _assert_same_step(vec.step(a), ref.step(a), t)
+    vec.close()
+    ref.close()
+
+
+def test_batched_task_code_bad_input():
+    with pytest.raises(ValueError, match="task_code"):
+        BatchedVectorEnv("SECR-Grasp-v0", 2, task_code="fast")
+    with pytest.raises(NotImplementedError, match="grasp task only"):
+        BatchedVectorEnv("SECR-Bend-v0", 2, task_code="batched")
+    vec = BatchedVectorEnv("SECR-Grasp-v0", 2, task_code="batched")
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN"):
+        vec.step(np.array([[0.0, 0.0, np.inf], [0.0, 0.0, 0.0]]))
+    vec.close()
+
+
 def test_make_vec_entry_point_and_spaces():
     envs = gym.make_vec("CCECR-Bend-v0", num_envs=2, vectorization_mode="vector_entry_point")
     assert isinstance(envs, BatchedVectorEnv)
@@ -397,3 +478,70 @@ def test_measure_agreement_cpu_backend_is_exact():
     for name in ("qpos_err", "tip_err_m", "object_err_m", "reward_err"):
         assert np.all(getattr(rep, name) == 0.0), name
     assert rep.flags_equal.all() and rep.same_contacts.all()
+
+
+@warp_only
+@pytest.mark.slow
+def test_warp_batched_task_code_equals_per_world():
+    """Warp's CPU device, 2 worlds: the device-resident state and vectorised grasp task give
+    bit for bit what the per-world path (state copied to and from each world's MjData around
+    every step, the single env's task code) gives on the same kernels. Full bend from reset:
+    contacts from step ~11, release at step 25, the object lost, the autoreset, 32 steps."""
+    k = 2
+    kw = {"grasp_time_s": 0.5, "hold_time_s": 0.3, "max_episode_steps": 40, "multiccd": False}
+
+    def make(task_code: str) -> BatchedVectorEnv:
+        return BatchedVectorEnv(
+            "SECR-Grasp-v0",
+            k,
+            backend="warp",
+            backend_options={"device": "cpu"},
+            task_code=task_code,
+            **kw,
+        )
+
+    vec, ref = make("batched"), make("per_world")
+    assert vec.backend.resident and not ref.backend.resident
+    got_reset, exp_reset = vec.reset(seed=5), ref.reset(seed=5)
+    assert np.array_equal(got_reset[0], exp_reset[0])
+    rng = np.random.default_rng(0)
+    contacts = released = autoresets = 0
+    for t in range(32):
+        a = np.array([1.0, -1.0, -1.0]) + rng.normal(0.0, 0.02, (k, 3))
+        got, exp = vec.step(a.astype(np.float32)), ref.step(a.astype(np.float32))
+        _assert_same_step(got, exp, t)
+        contacts = max(contacts, int(exp[4]["contacts"].max()))
+        released += int(exp[4]["released"].sum())
+        autoresets += int(np.sum(exp[4]["time"] == 0.0))
+    assert contacts >= 3 and released >= 1 and autoresets >= 1, (contacts, released, autoresets)
+    assert vec.serial_fallbacks == 0 and ref.serial_fallbacks == 0
+    vec.close()
+    ref.close()
+
+
+@warp_only
+def test_warp_batched_task_code_non_finite_world_is_truncated():
+    """A NaN in one world's device state: that world ends its episode as a diverged single
+    env does (truncated, sim_unstable, reward 0, finite observation); the other steps on."""
+    k = 2
+    vec = BatchedVectorEnv(
+        "SECR-Grasp-v0",
+        k,
+        backend="warp",
+        backend_options={"device": "cpu"},
+        task_code="batched",
+        multiccd=False,
+    )
+    vec.reset(seed=0)
+    a = np.zeros((k, 3), dtype=np.float32)
+    vec.step(a)
+    qpos = vec.backend._d.qpos.numpy()
+    qpos[1, 0] = np.nan
+    vec.backend._d.qpos.assign(qpos)
+    obs, reward, terminated, truncated, info = vec.step(a)
+    assert list(truncated) == [False, True] and not terminated.any()
+    assert list(info["sim_unstable"]) == [False, True] and reward[1] == 0.0
+    assert np.all(np.isfinite(obs))
+    obs, _, _, truncated, info = vec.step(a)  # the autoreset of world 1
+    assert info["time"][1] == 0.0 and not truncated.any()
+    vec.close()

@@ -192,7 +192,8 @@ class BatchedGraspTask:
         rw = cw[robot]
         # bincount adds in contact order, as the single env's loop does.
         n = np.bincount(rw, minlength=k)[ids]
-        force = np.bincount(rw, weights=np.abs(s.contact_normal_force[robot]), minlength=k)[ids]
+        force = np.bincount(rw, weights=np.abs(s.contact_normal_force[robot]), minlength=k)
+        force = force.astype(np.float64, copy=False)[ids]  # bincount of nothing gives int64
         other = np.bincount(cw[touching & ~robot], minlength=k)[ids] > 0
         return n, force, other
 
