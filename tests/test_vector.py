@@ -320,6 +320,27 @@ def test_train_cli_runs_with_vec_backend_cpu(tmp_path):
     assert json.loads((run / "config.json").read_text())["args"]["vec_backend"] == "cpu"
 
 
+def test_train_cli_runs_with_batched_task_code(tmp_path, capsys):
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("yaml")
+    from secr_env.training.cli import main
+
+    hp = tmp_path / "tiny.yml"
+    hp.write_text(
+        "default:\n  n_steps: 32\n  batch_size: 32\n  n_epochs: 1\n  normalize: false\n"
+        "  policy_kwargs:\n    net_arch: {pi: [16], vf: [16]}\n"
+    )
+    common = ["--algo", "ppo", "--timesteps", "128", "--n-envs", "2", "--vec-backend", "cpu"]
+    common += ["--hyperparams", str(hp), "--log-dir", str(tmp_path), "--no-progress"]
+    common += ["--env-kwargs", '{"max_episode_steps": 20}', "--seed", "1"]
+    argv = ["--env", "SECR-Grasp-v0", "--vec-task-code", "batched", *common]
+    assert main(argv) == 0
+    assert (tmp_path / "SECR-Grasp-v0_ppo_s1" / "final_model.zip").exists()
+    # a task without vectorised code: a clear error, not a traceback
+    assert main(["--env", "SECR-Bend-v0", "--vec-task-code", "batched", *common]) == 2
+    assert "grasp task only" in capsys.readouterr().err
+
+
 # --- MuJoCo Warp ------------------------------------------------------------------------------
 warp_only = pytest.mark.skipif(not HAS_WARP, reason="needs secr-env[warp] (mujoco-warp)")
 

@@ -43,7 +43,8 @@ NOMINAL_POS_M: dict[str, dict[str, tuple[float, float, float]]] = {
 # A distance, not a fall: a fall-only test counted an object that the squeezed arm flung
 # upwards at release (5 m/s, 2 m high) as held, and PPO learned to throw objects.
 HELD_MAX_DISPLACEMENT_M = 0.03
-_MAX_CONTACTS = 20
+# Contacts counted in the contact reward and observation (more saturate).
+MAX_CONTACTS = 20
 OBSERVATIONS = ("full", "object")
 
 
@@ -224,7 +225,7 @@ class GraspEnv(RollingDiskEnv):
         lost = self.released and (other or moved >= HELD_MAX_DISPLACEMENT_M)
         w = self._weights
         terms = {
-            "contact": w["contact"] * min(n, _MAX_CONTACTS) / _MAX_CONTACTS,
+            "contact": w["contact"] * min(n, MAX_CONTACTS) / MAX_CONTACTS,
             "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
             "held": w["held"] * float(held),
             "control": self._control_term(),
@@ -285,7 +286,7 @@ class GraspEnv(RollingDiskEnv):
                 object_half_extents(self.model, h),
                 one_hot,
                 [
-                    min(n, _MAX_CONTACTS) / _MAX_CONTACTS,
+                    min(n, MAX_CONTACTS) / MAX_CONTACTS,
                     force,
                     float(self.released),
                     min(self.data.time / episode, 1.0),

@@ -49,6 +49,13 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
         "(secr_env.vector; warp needs secr-env[warp])",
     )
     p.add_argument(
+        "--vec-task-code",
+        choices=("per_world", "batched"),
+        default="per_world",
+        help="with --vec-backend cpu/warp: per_world (the single env's task code per world, "
+        "default) or batched (the grasp task vectorised over worlds; Grasp ids only)",
+    )
+    p.add_argument(
         "--pretrain-scripted",
         type=int,
         default=0,
@@ -95,6 +102,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         pretrain_episodes=args.pretrain_scripted,
         tensorboard=args.tensorboard,
         vec_backend=args.vec_backend,
+        vec_task_code=args.vec_task_code,
     )
     previous = install_signal_handlers()
     try:
@@ -102,7 +110,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print("interrupted before training started; nothing saved", file=sys.stderr)
         return 130
-    except (ValueError, FileNotFoundError) as exc:
+    except (ValueError, NotImplementedError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     finally:

@@ -43,6 +43,7 @@ class TrainConfig:
     torch_threads: int = 1
     verbose: int = 0
     vec_backend: str = "none"  # "none" (SubprocVecEnv/DummyVecEnv), "cpu" or "warp" (batched)
+    vec_task_code: str = "per_world"  # batched env's task_code: "per_world" or "batched"
     # Grasp ids: scripted episodes for a warm start (behaviour cloning + value targets); 0: none
     pretrain_episodes: int = 0
     tensorboard: bool = False  # TensorBoard logs in <run dir>/tensorboard (extra "train")
@@ -195,7 +196,14 @@ def train(cfg: TrainConfig) -> TrainResult:
     interrupted = completed = False
     _SignalState.received = None
     try:
-        venv = make_vec_env(cfg.env, n_envs, cfg.seed, cfg.env_kwargs, vec_backend=cfg.vec_backend)
+        venv = make_vec_env(
+            cfg.env,
+            n_envs,
+            cfg.seed,
+            cfg.env_kwargs,
+            vec_backend=cfg.vec_backend,
+            vec_task_code=cfg.vec_task_code,
+        )
         if normalize:
             vn_path = vecnormalize_path_for(cfg.resume) if cfg.resume else None
             if vn_path is not None:

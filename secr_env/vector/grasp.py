@@ -17,9 +17,10 @@ from typing import Any
 
 import numpy as np
 
-from secr_env.envs.grasp import _MAX_CONTACTS, HELD_MAX_DISPLACEMENT_M, GraspEnv
+from secr_env.envs.grasp import HELD_MAX_DISPLACEMENT_M, MAX_CONTACTS, GraspEnv
 from secr_env.tasks.grasp import OBJECTS, distance_m
 from secr_env.vector.state import BatchState
+
 
 def _row_sums(x: np.ndarray) -> np.ndarray:
     """Sum of each row as numpy sums one 1-D array (pairwise): fancy indexing can return a
@@ -138,7 +139,7 @@ class BatchedGraspTask:
         self.held[ids[released & ~held & ~unstable]] = False
         change = self.last_action[ids] - self.prev_action[ids]
         terms = {
-            "contact": w["contact"] * np.minimum(n, _MAX_CONTACTS) / _MAX_CONTACTS,
+            "contact": w["contact"] * np.minimum(n, MAX_CONTACTS) / MAX_CONTACTS,
             "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
             "held": w["held"] * held.astype(float),
             "control": -w["control"] * np.sum(change**2, axis=1),
@@ -227,7 +228,7 @@ class BatchedGraspTask:
             np.take_along_axis(v, qv, axis=1),
             self.half_extents[ids],
             one_hot,
-            np.minimum(n, _MAX_CONTACTS) / _MAX_CONTACTS,
+            np.minimum(n, MAX_CONTACTS) / MAX_CONTACTS,
             f,
             released,
             frac,
