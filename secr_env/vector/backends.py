@@ -414,19 +414,21 @@ class WarpBackend(PhysicsBackend):
         if h is None:
             raise RuntimeError("batch_state() before the first step")
         k = self._k
-        c = h.contact
+        d = self._d
         # As mujoco_warp.get_data_into exports them: the contacts of the constraint and
-        # passive types, within the buffer.
-        nacon = min(int(h.nacon.numpy()[0]), c.worldid.shape[0])
-        kind = c.type.numpy()[:nacon]
+        # passive types, within the buffer. Only the filled rows (and, of the constraint
+        # forces, the filled columns) are copied: on a GPU they cross PCIe every step.
+        nacon = min(int(d.nacon.numpy()[0]), d.contact.worldid.shape[0])
+        kind = d.contact.type[:nacon].numpy()
         keep = (kind & self._exported_contacts) != 0
-        world = c.worldid.numpy()[:nacon][keep]
+        world = d.contact.worldid[:nacon].numpy()[keep]
         order = np.argsort(world, kind="stable")
         world = world[order].astype(np.int64)
-        geom = c.geom.numpy()[:nacon][keep][order].astype(np.int64)
-        adr = c.efc_address.numpy()[:nacon, 0][keep][order]
-        efc_force = h.efc.force.numpy()
-        normal = np.where(adr >= 0, efc_force[world, np.maximum(adr, 0)], 0.0)
+        geom = d.contact.geom[:nacon].numpy()[keep][order].astype(np.int64)
+        adr = d.contact.efc_address[:nacon].numpy()[keep, 0][order]
+        nefc = min(int(d.nefc.numpy().max(initial=0)), d.efc.force.shape[1])
+        efc_force = d.efc.force[:, :nefc].numpy() if nefc else np.zeros((k, 1))
+        normal = np.where(adr >= 0, efc_force[world, np.clip(adr, 0, max(nefc - 1, 0))], 0.0)
 
         def f64(name: str, *shape: int) -> np.ndarray:
             return getattr(h, name).numpy().astype(np.float64).reshape(k, *shape)
