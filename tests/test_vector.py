@@ -202,6 +202,34 @@ def test_cpu_batched_task_code_is_bit_identical(env_id, kwargs, steps):
     ref.close()
 
 
+def test_cpu_batched_task_code_sensor_overflow_reads_the_contact_lists(monkeypatch):
+    """With 2 contact-sensor slots a wrap has more robot contacts than slots: those steps read
+    the contact lists instead, and the results stay bit-identical to the single envs."""
+    import secr_env.tasks.grasp as task_grasp
+    import secr_env.vector.grasp as vector_grasp
+
+    monkeypatch.setattr(task_grasp, "CONTACT_SENSOR_SLOTS", 2)
+    monkeypatch.setattr(vector_grasp, "CONTACT_SENSOR_SLOTS", 2)
+    k = 2
+    kwargs = {"grasp_time_s": 1.5, "hold_time_s": 1.0, "max_episode_steps": 120}
+    vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu", task_code="batched", **kwargs)
+    ref = _sync("SECR-Grasp-v0", k, **kwargs)
+    vec.reset(seed=5)
+    _, info = ref.reset(seed=5)
+    rng = np.random.default_rng(1)
+    most = 0
+    for t in range(120):
+        a = _scripted_from_info(info, rng, "secr")
+        got, exp = vec.step(a), ref.step(a)
+        _assert_same_step(got, exp, t)
+        info = exp[4]
+        most = max(most, int(info["contacts"].max()))
+    assert most > 2, most
+    assert vec.sensor_overflows > 0
+    vec.close()
+    ref.close()
+
+
 def test_cpu_batched_task_code_divergence_is_the_single_envs():
     """A world that blows up: the serial fallback, then the vectorised task reports it as the
     single env does (sim_unstable, truncated, reward 0), then the autoreset."""

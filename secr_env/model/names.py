@@ -71,3 +71,9 @@ def tendon_length_sensor(tendon: str) -> str:
 
 def actuator_force_sensor(actuator: str) -> str:
     return f"{actuator}_torque"
+
+
+def object_contact_sensor(obj: str, partner: str) -> str:
+    """Contact sensor of grasp object ``obj`` with ``partner``: ``"robot"`` (any disk) or
+    ``"any"`` (any geom)."""
+    return f"object_{obj}_contacts_{partner}"

@@ -27,11 +27,15 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from secr_env.model import names as nm
+
 OBJECTS = ("box", "mouse", "duster", "cylinder")
 MASS_RANGE = (0.8, 1.2)
 SIZE_RANGE = (0.9, 1.1)
 POS_NOISE_M = np.array([0.003, 0.003, 0.003])
 _PARK_Z_M = -1.0  # where the support goes when it is taken away
+#: Contacts whose forces an object's robot contact sensor reports (its ``num``).
+CONTACT_SENSOR_SLOTS = 32
 
 
 @dataclass(frozen=True)
@@ -124,6 +128,35 @@ def configure_objects(
         model.body_inertia[h.body] = _primitive_inertia(kind, size, mass)
     data.mocap_pos[0] = pos
     data.mocap_quat[0] = h.quat
+
+
+def add_contact_sensors(spec: mujoco.MjSpec) -> None:
+    """Add two MuJoCo contact sensors per object to a grasp scene spec (a ``scene_hook``).
+
+    ``object_<name>_contacts_robot``: the object's contacts with the robot (the subtree of the
+    first disk: every disk geom), ``found`` then the contact-frame ``force`` (normal first) of
+    the first :data:`CONTACT_SENSOR_SLOTS` contacts in MuJoCo's contact order.
+    ``object_<name>_contacts_any``: ``found`` over every partner. ``found`` counts all matches,
+    beyond the slots. Sensors do not act on the physics; the batched grasp task reads them from
+    ``sensordata``, which ``mujoco.batch`` returns for all worlds in one array, instead of each
+    world's contact list.
+    """
+    found = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
+    force = 1 << int(mujoco.mjtConDataField.mjCONDATA_FORCE)
+    for name in OBJECTS:
+        for partner in ("robot", "any"):
+            s = spec.add_sensor()
+            s.name = nm.object_contact_sensor(name, partner)
+            s.type = mujoco.mjtSensor.mjSENS_CONTACT
+            s.objtype = mujoco.mjtObj.mjOBJ_GEOM
+            s.objname = f"object_{name}_geom"
+            if partner == "robot":
+                s.reftype = mujoco.mjtObj.mjOBJ_XBODY  # a subtree
+                s.refname = nm.disk(0)
+                s.intprm[0], s.intprm[2] = found | force, CONTACT_SENSOR_SLOTS
+            else:
+                s.intprm[0], s.intprm[2] = found, 1
+            s.intprm[1] = 0  # no reduction: contacts in MuJoCo's order
 
 
 def release_support(data: mujoco.MjData, objects: dict[str, ObjectHandles]) -> None:

@@ -77,8 +77,8 @@ class PhysicsBackend:
         """Copy the stepped world ``i`` (state and derived fields) into its ``MjData``."""
         raise NotImplementedError
 
-    #: True when the backend keeps the worlds' state between steps (the ``warp`` backend
-    #: under ``task_code="batched"``): the worlds' ``MjData`` are then read only after
+    #: True when the backend keeps the worlds' state between steps (under
+    #: ``task_code="batched"``): the worlds' ``MjData`` are then read only after
     #: :meth:`models_changed` (a reset) or :meth:`upload`, and the state after a step comes
     #: from :meth:`batch_state`.
     resident = False
@@ -119,19 +119,80 @@ class CpuBackend(PhysicsBackend):
         self._ctrl = self._batch.bind("ctrl")
         self._warning = self._batch.warning  # (K, mjNWARNING, [lastinfo, number]), writable
         self._models_dirty = False
+        self._resident = False
+        self._dirty = np.ones(len(sims), dtype=bool)
+        self._binds: dict[str, np.ndarray] = {}
+        self._before: tuple[np.ndarray, np.ndarray] | None = None
+
+    @property  # type: ignore[override]
+    def resident(self) -> bool:
+        """Resident: the batch keeps the worlds' state between steps (``batch_state`` reads
+        its bound arrays; ``MjData`` is read only for reset worlds and written never)."""
+        return self._resident
+
+    @resident.setter
+    def resident(self, value: bool) -> None:
+        self._resident = bool(value)
+        if self._resident and not self._binds:
+            # Output fields are copied out after every call from their registration on.
+            for name in _BOUND_FIELDS:
+                self._binds[name] = self._batch.bind(name)
 
     def models_changed(self, ids: Sequence[int]) -> None:
         # The batch reads the caller models but must be told again after one was edited.
         if len(ids):
             self._models_dirty = True
+            self._dirty[np.asarray(ids, dtype=int)] = True
+
+    def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
+        if not self._resident:
+            return  # the next step reads every world's MjData anyway
+        rows = np.asarray(ids, dtype=int)
+        for name in names:
+            self._batch.bind(name)[rows] = np.stack(
+                [getattr(self.sims[i].data, name) for i in rows]
+            ).reshape(self._batch.bind(name)[rows].shape)
+
+    def restore(self, i: int) -> None:
+        """Resident: put world ``i``'s state from before the last step into its ``MjData``
+        (to re-step it serially there); the next step reads the world from it again."""
+        if self._before is None:
+            raise RuntimeError("restore() before a resident step")
+        ids, rows = self._before
+        s = self.sims[i]
+        mujoco.mj_setState(s.model, s.data, rows[int(np.searchsorted(ids, i))], _INTEGRATION)
+        self._dirty[i] = True
+
+    def batch_state(self) -> BatchState:
+        b = {name: arr.copy() for name, arr in self._binds.items()}
+        none = np.zeros(0, dtype=np.int64)
+        return BatchState(
+            time=b["time"],
+            qpos=b["qpos"],
+            qvel=b["qvel"],
+            xpos=b["xpos"],
+            xquat=b["xquat"],
+            site_xpos=b["site_xpos"],
+            site_xmat=b["site_xmat"],
+            ten_length=b["ten_length"],
+            actuator_force=b["actuator_force"],
+            contact_world=none,
+            contact_geom=np.zeros((0, 2), dtype=np.int64),
+            contact_normal_force=np.zeros(0),
+            sensordata=b["sensordata"],
+        )
 
     def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
         if self._models_dirty:
             self._batch.set_models([s.model for s in self.sims])
             self._models_dirty = False
-        for i in ids:
+        fresh = ids[self._dirty[ids]] if self._resident else ids
+        for i in fresh:
             s = self.sims[i]
             mujoco.mj_getState(s.model, s.data, self._state[i], _INTEGRATION)
+        if self._resident:
+            self._dirty[fresh] = False
+            self._before = (np.array(ids), self._state[ids].copy())
         self._ctrl[ids] = ctrl
         # Zeroed per call: a warning during this call then shows as a count >= 1 (a divergence
         # resets MjData, counters included, before counting, so totals alone could hide it).
@@ -193,6 +254,19 @@ class _HostView:
         return cache[name]
 
 
+#: MjData fields the resident cpu backend binds (state views and outputs of every call).
+_BOUND_FIELDS = (
+    "time",
+    "qpos",
+    "qvel",
+    "xpos",
+    "xquat",
+    "site_xpos",
+    "site_xmat",
+    "ten_length",
+    "actuator_force",
+    "sensordata",
+)
 #: MjData fields that make up a world's state on the device (with ``time`` and ``ctrl``).
 _STATE_FIELDS = ("qpos", "qvel", "act", "qacc_warmstart", "mocap_pos", "mocap_quat", "eq_active")
 _MULTICCD_OFF = int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)

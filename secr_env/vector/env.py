@@ -27,7 +27,7 @@ from secr_env._checks import check_int
 from secr_env.envs.base import RollingDiskEnv
 from secr_env.envs.grasp import GraspEnv
 from secr_env.sim.simulation import Simulation, rate_limited_setpoints, servo_targets
-from secr_env.tasks.grasp import release_support
+from secr_env.tasks.grasp import add_contact_sensors, release_support
 from secr_env.vector.backends import BACKENDS, PhysicsBackend, make_backend
 from secr_env.vector.grasp import BatchedGraspTask
 from secr_env.vector.state import BatchState
@@ -61,13 +61,17 @@ class BatchedVectorEnv(SyncVectorEnv):
             termination, ``info``) is the single environment's own code, for every task.
             ``"batched"``: the grasp task vectorised over the worlds
             (:class:`~secr_env.vector.grasp.BatchedGraspTask`), with the same results; resets
-            stay the single env's code. On ``warp`` the state then stays on the device
-            between steps and only arrays for all worlds cross to the host, which is what a
-            GPU needs to run thousands of worlds (per world and step the host work falls from
-            the single env's ~300 us to a few us; README, "Batched simulation"). There a
-            world whose state turns non-finite ends its episode as a diverged single env does
-            (truncated, ``info["sim_unstable"]``) instead of being re-stepped in C MuJoCo, and
-            ``worlds[i].data`` holds world ``i``'s reset state, not its current one.
+            stay the single env's code. The state then stays in the backend between steps
+            and only arrays for all worlds reach the task, and ``worlds[i].data`` holds world
+            ``i``'s reset state, not its current one. On ``cpu`` the grasp scene gets two
+            contact sensors per object (:func:`~secr_env.tasks.grasp.add_contact_sensors`;
+            they do not act on the physics), read from the batch's ``sensordata``; a step
+            with more robot contacts than sensor slots reads the contact lists instead. On
+            ``warp`` this is what a GPU needs to run thousands of worlds (per world and step
+            the host work falls from the single env's ~300 us to a few us; README, "Batched
+            simulation"); there a world whose state turns non-finite ends its episode as a
+            diverged single env does (truncated, ``info["sim_unstable"]``) instead of being
+            re-stepped in C MuJoCo.
         **env_kwargs: keyword arguments of ``gym.make`` for every world (``max_episode_steps``,
             ``object``, ``robot``, reward weights, ...).
 
@@ -109,8 +113,21 @@ class BatchedVectorEnv(SyncVectorEnv):
         self.env_id = env_id
         self.env_kwargs = dict(env_kwargs)
 
+        if task_code == "batched" and not _is_grasp_entry_point(env_id):
+            raise NotImplementedError(
+                f"task_code='batched' for {env_id}: the vectorised task code exists for "
+                "the grasp task only (SECR-Grasp-v0, CCECR-Grasp-v0); use "
+                "task_code='per_world'"
+            )
+        world_kwargs = dict(env_kwargs)
+        if task_code == "batched" and backend == "cpu":
+            # The batched grasp task reads contacts from sensors, which mujoco.batch returns
+            # for all worlds in one array (the contact lists would need a copy of each world's
+            # MjData). Sensors do not act on the physics: tested bit-identical.
+            world_kwargs["scene_hook"] = _with_contact_sensors(env_kwargs.get("scene_hook"))
+
         def make_world() -> gym.Env:
-            return gym.make(env_id, **env_kwargs)
+            return gym.make(env_id, **world_kwargs)
 
         fns: list[Callable[[], gym.Env]] = [make_world] * int(num_envs)
         super().__init__(fns, copy=copy, autoreset_mode=AutoresetMode.NEXT_STEP)
@@ -125,12 +142,13 @@ class BatchedVectorEnv(SyncVectorEnv):
         self.task_code = task_code
         self._task: BatchedGraspTask | None = None
         if task_code == "batched":
+            # The entry point was checked above; an entry point that is a factory function
+            # is known only now.
             if not isinstance(self.worlds[0], GraspEnv):
                 super().close()
                 raise NotImplementedError(
                     f"task_code='batched' for {env_id}: the vectorised task code exists for "
-                    "the grasp task only (SECR-Grasp-v0, CCECR-Grasp-v0); use "
-                    "task_code='per_world'"
+                    "the grasp task only; use task_code='per_world'"
                 )
             self._task = BatchedGraspTask(self.worlds, _time_limit(self.envs[0]))
         self.sims: list[Simulation] = [w.sim for w in self.worlds]
@@ -143,7 +161,7 @@ class BatchedVectorEnv(SyncVectorEnv):
             super().close()
             raise
         self.metadata["backend"] = backend
-        self.backend.resident = self._task is not None and backend == "warp"
+        self.backend.resident = self._task is not None
         self._setpoints = np.zeros((self.num_envs, 3))
         self._ctrl = np.stack([s.data.ctrl for s in self.sims])
         self._pending: list[_Pending | None] = [None] * self.num_envs
@@ -155,6 +173,9 @@ class BatchedVectorEnv(SyncVectorEnv):
             s.step = self._commit_fn(i)  # type: ignore[method-assign]
         #: worlds stepped serially because their batched step failed (diagnostics).
         self.serial_fallbacks = 0
+        #: steps whose contacts were read from the contact lists because a world had more
+        #: robot contacts than its contact sensor's slots (diagnostics).
+        self.sensor_overflows = 0
 
     # --- physics --------------------------------------------------------------------------
     def _commit_fn(self, i: int) -> Callable[[np.ndarray], bool]:
@@ -292,19 +313,29 @@ class BatchedVectorEnv(SyncVectorEnv):
         )
         self._ctrl[ids[:, None], self.sims[0].idx.actuator] = setpoints
         ok = self.backend.step(ids, self._ctrl[ids])
-        if self.backend.resident:
-            unstable = ~ok
-            state = self.backend.batch_state()
-        else:
-            # Each world's commit: the batched result, or the serial step where it failed.
-            for row, i in enumerate(ids):
-                self._pending[i] = _Pending(targets[row], setpoints[row], bool(ok[row]))
-            try:
-                unstable = np.array([self.sims[i].step(targets[r]) for r, i in enumerate(ids)])
-            finally:
-                self._pending = [None] * self.num_envs
-            setpoints = np.stack([self.sims[i].setpoint_rad for i in ids])
-            state = BatchState.from_datas([s.data for s in self.sims])
+        state = self.backend.batch_state()
+        unstable = ~ok
+        if self.backend_name == "cpu":
+            task = self._task
+            assert task is not None
+            # A world whose batched step raised a MuJoCo warning is re-stepped serially from
+            # its state before the step: the single env's divergence handling, exactly.
+            for row in np.flatnonzero(~ok):
+                i = int(ids[row])
+                sim = self.sims[i]
+                self.backend.restore(i)
+                sim.setpoint_rad = self._setpoints[i].copy()
+                unstable[row] = self._serial_steps[i](targets[row])
+                setpoints[row] = sim.setpoint_rad
+                state.set_world(i, sim.data)
+                self.serial_fallbacks += 1
+            if task.sensor_overflow(ids, state):
+                # More robot contacts than sensor slots: read the contact lists this step.
+                self.sensor_overflows += 1
+                for row in np.flatnonzero(ok):
+                    self.backend.write_back(int(ids[row]))
+                state = BatchState.from_datas([s.data for s in self.sims])
+                state.sensordata = None
         self._setpoints[ids] = setpoints
         return setpoints, unstable, state
 
@@ -369,3 +400,26 @@ def _time_limit(env: gym.Env) -> int | None:
             return int(env._max_episode_steps)
         env = env.env
     return None
+
+
+def _with_contact_sensors(hook: Callable[[Any], None] | None) -> Callable[[Any], None]:
+    """A scene hook that runs ``hook`` (if any), then adds the grasp objects' contact sensors."""
+
+    def add(spec: Any) -> None:
+        if hook is not None:
+            hook(spec)
+        add_contact_sensors(spec)
+
+    return add
+
+
+def _is_grasp_entry_point(env_id: str) -> bool:
+    """False only when ``env_id``'s registered entry point is a class other than a GraspEnv.
+
+    Unregistered ids return True so that ``gym.make`` raises its own, clearer error.
+    """
+    try:
+        creator = gym.envs.registration.load_env_creator(gym.spec(env_id).entry_point)
+    except gym.error.Error:
+        return True
+    return not isinstance(creator, type) or issubclass(creator, GraspEnv)

@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 
 from secr_env.envs.grasp import HELD_MAX_DISPLACEMENT_M, MAX_CONTACTS, GraspEnv
-from secr_env.tasks.grasp import OBJECTS, distance_m
+from secr_env.model import names as nm
+from secr_env.tasks.grasp import CONTACT_SENSOR_SLOTS, OBJECTS, distance_m
 from secr_env.vector.state import BatchState
 
 
@@ -65,6 +66,18 @@ class BatchedGraspTask:
         self._obj_qvel = np.array([h.qvel for h in handles])
         self.weld_ids = np.array([h.weld for h in handles])
         self._robot_geoms = w0._robot_geoms
+        # Contact sensors (add_contact_sensors), where the scene has them: sensordata address
+        # of each object's robot and any-partner sensor.
+        m = w0.model
+        try:
+            self._sensor_robot = np.array(
+                [m.sensor_adr[m.sensor(nm.object_contact_sensor(n, "robot")).id] for n in OBJECTS]
+            )
+            self._sensor_any = np.array(
+                [m.sensor_adr[m.sensor(nm.object_contact_sensor(n, "any")).id] for n in OBJECTS]
+            )
+        except KeyError:
+            self._sensor_robot = self._sensor_any = None
         self._names = np.array(OBJECTS, dtype=object)
         # per-world task state
         self.active = np.zeros(k, dtype=int)
@@ -177,11 +190,26 @@ class BatchedGraspTask:
         }
         return obs, reward, terminated, truncated, info
 
+    @property
+    def has_contact_sensors(self) -> bool:
+        """Whether the scene has the objects' contact sensors (read instead of contacts)."""
+        return self._sensor_robot is not None
+
+    def sensor_overflow(self, ids: np.ndarray, s: BatchState) -> bool:
+        """Whether a world of ``ids`` has more robot contacts than its sensor's force slots
+        (the contact lists must then be read instead)."""
+        if s.sensordata is None or self._sensor_robot is None:
+            return False
+        found = s.sensordata[ids, self._sensor_robot[self.active[ids]]]
+        return bool(np.any(found > CONTACT_SENSOR_SLOTS))
+
     def _contacts(
         self, ids: np.ndarray, s: BatchState
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per world of ``ids``: robot-object contacts (int), their total normal force (N) and
         whether the object touches anything else (GraspEnv._scan_contacts)."""
+        if s.sensordata is not None and self._sensor_robot is not None:
+            return self._sensor_contacts(ids, s)
         k = self.k
         cw = s.contact_world
         g = s.contact_geom
@@ -196,6 +224,25 @@ class BatchedGraspTask:
         force = np.bincount(rw, weights=np.abs(s.contact_normal_force[robot]), minlength=k)
         force = force.astype(np.float64, copy=False)[ids]  # bincount of nothing gives int64
         other = np.bincount(cw[touching & ~robot], minlength=k)[ids] > 0
+        return n, force, other
+
+    def _sensor_contacts(
+        self, ids: np.ndarray, s: BatchState
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`_contacts` from the contact sensors (same values: the slots hold the robot
+        contacts in contact order, and their normal forces are added in that order)."""
+        sd = s.sensordata
+        assert sd is not None and self._sensor_robot is not None and self._sensor_any is not None
+        active = self.active[ids]
+        adr = self._sensor_robot[active]
+        rows = sd[ids]
+        m = np.arange(len(ids))
+        n = rows[m, adr].astype(np.int64)
+        force = np.zeros(len(ids))
+        for j in range(min(int(n.max(initial=0)), CONTACT_SENSOR_SLOTS)):
+            # slot j: found, then the force in the contact frame (normal first)
+            force = force + np.where(j < n, np.abs(rows[m, adr + 4 * j + 1]), 0.0)
+        other = rows[m, self._sensor_any[active]].astype(np.int64) > n
         return n, force, other
 
     def _raw_obs(

@@ -32,6 +32,9 @@ class BatchState:
         contact_geom: the two geoms of each contact, int, (n, 2).
         contact_normal_force: normal force of each contact, N, (n,); 0 for contacts that are
             not in the constraint solver (as ``mj_contactForce`` gives).
+        sensordata: (K, nsensordata), or None. Where the grasp scene has its contact sensors
+            (:func:`~secr_env.tasks.grasp.add_contact_sensors`) the task reads contacts from
+            them, and the contact lists may be empty.
     """
 
     time: np.ndarray
@@ -46,6 +49,7 @@ class BatchState:
     contact_world: np.ndarray
     contact_geom: np.ndarray
     contact_normal_force: np.ndarray
+    sensordata: np.ndarray | None = None
 
     @classmethod
     def from_datas(cls, datas: Sequence[mujoco.MjData]) -> BatchState:
@@ -74,4 +78,16 @@ class BatchState:
             contact_world=np.concatenate(worlds) if worlds else np.zeros(0, dtype=int),
             contact_geom=np.concatenate(geoms) if geoms else np.zeros((0, 2), dtype=int),
             contact_normal_force=np.concatenate(forces) if forces else np.zeros(0),
+            sensordata=np.stack([d.sensordata for d in datas]),
         )
+
+    def set_world(self, i: int, data: mujoco.MjData) -> None:
+        """Replace world ``i``'s dense fields with ``data``'s (contact lists untouched: use
+        with sensors)."""
+        for name in ("qpos", "qvel", "xpos", "xquat", "site_xpos", "site_xmat"):
+            getattr(self, name)[i] = getattr(data, name)
+        self.time[i] = data.time
+        self.ten_length[i] = data.ten_length
+        self.actuator_force[i] = data.actuator_force
+        if self.sensordata is not None:
+            self.sensordata[i] = data.sensordata
