@@ -134,29 +134,37 @@ def cpu_accounting(env_id: str, k: int, steps: int, kwargs: dict[str, Any]) -> d
     single.close()
     vec = BatchedVectorEnv(env_id, k, backend="cpu", backend_options={"nthread": 1}, **kwargs)
     vec.reset(seed=0)
-    inner = [0.0]
-    step = vec.backend.step
-
-    def timed(ids, ctrl):
-        t = time.thread_time()
-        try:
-            return step(ids, ctrl)
-        finally:
-            inner[0] += time.thread_time() - t
-
-    vec.backend.step = timed  # type: ignore[method-assign]
-    t0 = time.thread_time()
-    for a in acts:
-        vec.step(a)
-    total = (time.thread_time() - t0) / (steps * k)
-    vec.close()
-    phys = inner[0] / (steps * k)
+    phys, rest = _physics_and_rest(vec, acts, "step")
     return {
         "single_cpu_s_per_step": single_s,
         "batch_physics_cpu_s_per_step": phys,
-        "batch_rest_cpu_s_per_step": total - phys,
-        "estimated_speedup_2_cores": single_s / (total - phys + phys / 2),
+        "batch_rest_cpu_s_per_step": rest,
+        "estimated_speedup_2_cores": single_s / (rest + phys / 2),
     }
+
+
+def _physics_and_rest(vec: Any, acts: np.ndarray, method: str) -> tuple[float, float]:
+    """Step ``vec`` through ``acts`` (steps, K, 3), then close it; CPU seconds per world step
+    inside the backend's ``method`` (the physics) and outside it (the rest).
+    ``time.thread_time``, which a busy machine barely inflates."""
+    inner = [0.0]
+    raw = getattr(vec.backend, method)
+
+    def timed(*args: Any) -> Any:
+        t = time.thread_time()
+        try:
+            return raw(*args)
+        finally:
+            inner[0] += time.thread_time() - t
+
+    setattr(vec.backend, method, timed)
+    t0 = time.thread_time()
+    for a in acts:
+        vec.step(a)
+    n = acts.shape[0] * acts.shape[1]
+    total = (time.thread_time() - t0) / n
+    vec.close()
+    return inner[0] / n, total - inner[0] / n
 
 
 def host_accounting(
@@ -189,26 +197,9 @@ def host_accounting(
     vec.reset(seed=0)
     for a in acts[:3]:  # warm-up: Warp kernel loading, first uploads
         vec.step(a)
-    inner = [0.0]
     # cpu: the backend's step (mujoco.batch, and its per-world state reads); warp: the kernels.
-    name = "_substeps" if backend == "warp" else "step"
-    raw = getattr(vec.backend, name)
-
-    def timed(*args: Any) -> Any:
-        t = time.thread_time()
-        try:
-            return raw(*args)
-        finally:
-            inner[0] += time.thread_time() - t
-
-    setattr(vec.backend, name, timed)
-    t0 = time.thread_time()
-    for a in acts:
-        vec.step(a)
-    total = (time.thread_time() - t0) / (steps * k)
-    vec.close()
-    phys = inner[0] / (steps * k)
-    return {"physics_cpu_s_per_step": phys, "rest_cpu_s_per_step": total - phys}
+    phys, rest = _physics_and_rest(vec, acts, "_substeps" if backend == "warp" else "step")
+    return {"physics_cpu_s_per_step": phys, "rest_cpu_s_per_step": rest}
 
 
 def main(argv: list[str] | None = None) -> int:

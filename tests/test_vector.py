@@ -327,16 +327,22 @@ def test_sb3_adapter_equals_dummy_vec_env():
     ours.close()
 
 
+def _tiny_ppo_hyperparams(tmp_path, n_steps: int):
+    """A hyperparameter YAML for a PPO run of a few seconds: ``n_steps`` per update, tiny nets."""
+    hp = tmp_path / "tiny.yml"
+    hp.write_text(
+        f"default:\n  n_steps: {n_steps}\n  batch_size: {n_steps}\n  n_epochs: 1\n"
+        "  normalize: false\n  policy_kwargs:\n    net_arch: {pi: [16], vf: [16]}\n"
+    )
+    return hp
+
+
 def test_train_cli_runs_with_vec_backend_cpu(tmp_path):
     pytest.importorskip("stable_baselines3")
     pytest.importorskip("yaml")
     from secr_env.training.cli import main
 
-    hp = tmp_path / "tiny.yml"
-    hp.write_text(
-        "default:\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n  normalize: false\n"
-        "  policy_kwargs:\n    net_arch: {pi: [16], vf: [16]}\n"
-    )
+    hp = _tiny_ppo_hyperparams(tmp_path, 64)
     argv = ["--env", "SECR-Bend-v0", "--algo", "ppo", "--timesteps", "256", "--n-envs", "2"]
     argv += ["--vec-backend", "cpu", "--hyperparams", str(hp), "--log-dir", str(tmp_path)]
     argv += ["--env-kwargs", '{"max_episode_steps": 50}', "--no-progress", "--seed", "1"]
@@ -353,11 +359,7 @@ def test_train_cli_runs_with_batched_task_code(tmp_path, capsys):
     pytest.importorskip("yaml")
     from secr_env.training.cli import main
 
-    hp = tmp_path / "tiny.yml"
-    hp.write_text(
-        "default:\n  n_steps: 32\n  batch_size: 32\n  n_epochs: 1\n  normalize: false\n"
-        "  policy_kwargs:\n    net_arch: {pi: [16], vf: [16]}\n"
-    )
+    hp = _tiny_ppo_hyperparams(tmp_path, 32)
     common = ["--algo", "ppo", "--timesteps", "128", "--n-envs", "2", "--vec-backend", "cpu"]
     common += ["--hyperparams", str(hp), "--log-dir", str(tmp_path), "--no-progress"]
     common += ["--env-kwargs", '{"max_episode_steps": 20}', "--seed", "1"]
