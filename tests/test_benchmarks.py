@@ -127,3 +127,24 @@ def test_warp_agreement_benchmark_writes_its_table(tmp_path: Path) -> None:
     assert math.isfinite(cell["tip_err_m_max_all_rows"]) and cell["tip_err_m_max_all_rows"] < 1e-3
     with pytest.raises(SystemExit):
         bench_warp_agreement.main(["--multiccd", "maybe"])
+
+
+def test_vector_benchmark_writes_rates_and_accountings(tmp_path: Path) -> None:
+    """bench_vector.py, tiny: every requested mode reports a positive finite rate and both
+    CPU-time splits are positive, for the per-world and the batched task code."""
+    import bench_vector
+
+    out = tmp_path / "vector.json"
+    argv = ["--env", "SECR-Grasp-v0", "--modes", "single,sync,cpu,cpu-batched", "--ks", "2"]
+    argv += ["--steps", "4", "--rounds", "1", "--cpu-accounting", "2", "--host-accounting", "2"]
+    assert bench_vector.main([*argv, "--json", str(out)]) == 0
+    res = json.loads(out.read_text(encoding="utf-8"))
+    rates = res["steps_per_s"]
+    assert set(rates) == {"single", "sync", "cpu", "cpu-batched"}
+    for mode, row in rates.items():
+        v = row["1" if mode == "single" else "2"]
+        assert isinstance(v, float) and math.isfinite(v) and v > 0, (mode, row)
+    for key in ("cpu/per_world", "cpu/batched"):
+        split = res["host_accounting"][key]
+        assert split["physics_cpu_s_per_step"] > 0 and split["rest_cpu_s_per_step"] > 0, key
+    assert res["cpu_accounting"]["estimated_speedup_2_cores"] > 0
