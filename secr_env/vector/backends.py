@@ -30,7 +30,7 @@ import mujoco
 import numpy as np
 
 from secr_env.sim.simulation import Simulation
-from secr_env.vector.state import BatchState
+from secr_env.vector.state import DENSE, BatchState
 
 _INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 
@@ -149,9 +149,10 @@ class CpuBackend(PhysicsBackend):
             return  # the next step reads every world's MjData anyway
         rows = np.asarray(ids, dtype=int)
         for name in names:
-            self._batch.bind(name)[rows] = np.stack(
-                [getattr(self.sims[i].data, name) for i in rows]
-            ).reshape(self._batch.bind(name)[rows].shape)
+            view = self._batch.bind(name)
+            view[rows] = np.stack([getattr(self.sims[i].data, name) for i in rows]).reshape(
+                view[rows].shape
+            )
 
     def restore(self, i: int) -> None:
         """Resident: put world ``i``'s state from before the last step into its ``MjData``
@@ -165,21 +166,11 @@ class CpuBackend(PhysicsBackend):
 
     def batch_state(self) -> BatchState:
         b = {name: arr.copy() for name, arr in self._binds.items()}
-        none = np.zeros(0, dtype=np.int64)
         return BatchState(
-            time=b["time"],
-            qpos=b["qpos"],
-            qvel=b["qvel"],
-            xpos=b["xpos"],
-            xquat=b["xquat"],
-            site_xpos=b["site_xpos"],
-            site_xmat=b["site_xmat"],
-            ten_length=b["ten_length"],
-            actuator_force=b["actuator_force"],
-            contact_world=none,
+            **b,  # the dense fields and sensordata (the contacts come from the sensors)
+            contact_world=np.zeros(0, dtype=np.int64),
             contact_geom=np.zeros((0, 2), dtype=np.int64),
             contact_normal_force=np.zeros(0),
-            sensordata=b["sensordata"],
         )
 
     def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
@@ -255,18 +246,7 @@ class _HostView:
 
 
 #: MjData fields the resident cpu backend binds (state views and outputs of every call).
-_BOUND_FIELDS = (
-    "time",
-    "qpos",
-    "qvel",
-    "xpos",
-    "xquat",
-    "site_xpos",
-    "site_xmat",
-    "ten_length",
-    "actuator_force",
-    "sensordata",
-)
+_BOUND_FIELDS = (*DENSE, "sensordata")
 #: MjData fields that make up a world's state on the device (with ``time`` and ``ctrl``).
 _STATE_FIELDS = ("qpos", "qvel", "act", "qacc_warmstart", "mocap_pos", "mocap_quat", "eq_active")
 _MULTICCD_OFF = int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)

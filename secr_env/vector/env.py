@@ -114,11 +114,7 @@ class BatchedVectorEnv(SyncVectorEnv):
         self.env_kwargs = dict(env_kwargs)
 
         if task_code == "batched" and not _is_grasp_entry_point(env_id):
-            raise NotImplementedError(
-                f"task_code='batched' for {env_id}: the vectorised task code exists for "
-                "the grasp task only (SECR-Grasp-v0, CCECR-Grasp-v0); use "
-                "task_code='per_world'"
-            )
+            raise _no_batched_task(env_id)
         world_kwargs = dict(env_kwargs)
         if task_code == "batched" and backend == "cpu":
             # The batched grasp task reads contacts from sensors, which mujoco.batch returns
@@ -146,10 +142,7 @@ class BatchedVectorEnv(SyncVectorEnv):
             # is known only now.
             if not isinstance(self.worlds[0], GraspEnv):
                 super().close()
-                raise NotImplementedError(
-                    f"task_code='batched' for {env_id}: the vectorised task code exists for "
-                    "the grasp task only; use task_code='per_world'"
-                )
+                raise _no_batched_task(env_id)
             self._task = BatchedGraspTask(self.worlds, _time_limit(self.envs[0]))
         self.sims: list[Simulation] = [w.sim for w in self.worlds]
         self.backend_name = backend
@@ -423,3 +416,10 @@ def _is_grasp_entry_point(env_id: str) -> bool:
     except gym.error.Error:
         return True
     return not isinstance(creator, type) or issubclass(creator, GraspEnv)
+
+
+def _no_batched_task(env_id: str) -> NotImplementedError:
+    return NotImplementedError(
+        f"task_code='batched' for {env_id}: the vectorised task code exists for the grasp "
+        "task only (SECR-Grasp-v0, CCECR-Grasp-v0); use task_code='per_world'"
+    )

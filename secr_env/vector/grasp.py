@@ -69,13 +69,13 @@ class BatchedGraspTask:
         # Contact sensors (add_contact_sensors), where the scene has them: sensordata address
         # of each object's robot and any-partner sensor.
         m = w0.model
+
+        def sensor_adr(partner: str) -> np.ndarray:
+            names = [nm.object_contact_sensor(n, partner) for n in OBJECTS]
+            return np.array([m.sensor_adr[m.sensor(name).id] for name in names])
+
         try:
-            self._sensor_robot = np.array(
-                [m.sensor_adr[m.sensor(nm.object_contact_sensor(n, "robot")).id] for n in OBJECTS]
-            )
-            self._sensor_any = np.array(
-                [m.sensor_adr[m.sensor(nm.object_contact_sensor(n, "any")).id] for n in OBJECTS]
-            )
+            self._sensor_robot, self._sensor_any = sensor_adr("robot"), sensor_adr("any")
         except KeyError:
             self._sensor_robot = self._sensor_any = None
         self._names = np.array(OBJECTS, dtype=object)
@@ -189,11 +189,6 @@ class BatchedGraspTask:
             "object_displacement": moved,
         }
         return obs, reward, terminated, truncated, info
-
-    @property
-    def has_contact_sensors(self) -> bool:
-        """Whether the scene has the objects' contact sensors (read instead of contacts)."""
-        return self._sensor_robot is not None
 
     def sensor_overflow(self, ids: np.ndarray, s: BatchState) -> bool:
         """Whether a world of ``ids`` has more robot contacts than its sensor's force slots

@@ -15,6 +15,19 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+#: The per-world ``MjData`` fields of a :class:`BatchState`, each stacked to (K, ...).
+DENSE = (
+    "time",
+    "qpos",
+    "qvel",
+    "xpos",
+    "xquat",
+    "site_xpos",
+    "site_xmat",
+    "ten_length",
+    "actuator_force",
+)
+
 
 @dataclass
 class BatchState:
@@ -66,15 +79,7 @@ class BatchState:
             geoms.append(np.stack([c.geom1, c.geom2], axis=1))
             forces.append(np.where(adr >= 0, d.efc_force[np.maximum(adr, 0)], 0.0))
         return cls(
-            time=np.array([d.time for d in datas]),
-            qpos=np.stack([d.qpos for d in datas]),
-            qvel=np.stack([d.qvel for d in datas]),
-            xpos=np.stack([d.xpos for d in datas]),
-            xquat=np.stack([d.xquat for d in datas]),
-            site_xpos=np.stack([d.site_xpos for d in datas]),
-            site_xmat=np.stack([d.site_xmat for d in datas]),
-            ten_length=np.stack([d.ten_length for d in datas]),
-            actuator_force=np.stack([d.actuator_force for d in datas]),
+            **{name: np.stack([np.asarray(getattr(d, name)) for d in datas]) for name in DENSE},
             contact_world=np.concatenate(worlds) if worlds else np.zeros(0, dtype=int),
             contact_geom=np.concatenate(geoms) if geoms else np.zeros((0, 2), dtype=int),
             contact_normal_force=np.concatenate(forces) if forces else np.zeros(0),
@@ -84,10 +89,7 @@ class BatchState:
     def set_world(self, i: int, data: mujoco.MjData) -> None:
         """Replace world ``i``'s dense fields with ``data``'s (contact lists untouched: use
         with sensors)."""
-        for name in ("qpos", "qvel", "xpos", "xquat", "site_xpos", "site_xmat"):
+        for name in DENSE:
             getattr(self, name)[i] = getattr(data, name)
-        self.time[i] = data.time
-        self.ten_length[i] = data.ten_length
-        self.actuator_force[i] = data.actuator_force
         if self.sensordata is not None:
             self.sensordata[i] = data.sensordata
