@@ -25,6 +25,8 @@ On a GPU machine (``pip install -e ".[warp]"``, CUDA driver present)::
 
 ``--host-accounting K`` splits the CPU time of a batched step of K worlds into the physics call
 (``mujoco.batch`` or the Warp kernels) and the host's rest, per task code.
+``--physics-scaling K`` times ``mujoco.batch`` alone for K worlds on one thread and on all
+cores (the ceiling of any env step that runs the physics through it).
 """
 
 from __future__ import annotations
@@ -143,28 +145,68 @@ def cpu_accounting(env_id: str, k: int, steps: int, kwargs: dict[str, Any]) -> d
     }
 
 
-def _physics_and_rest(vec: Any, acts: np.ndarray, method: str) -> tuple[float, float]:
-    """Step ``vec`` through ``acts`` (steps, K, 3), then close it; CPU seconds per world step
-    inside the backend's ``method`` (the physics) and outside it (the rest).
-    ``time.thread_time``, which a busy machine barely inflates."""
+def _physics_and_rest(
+    vec: Any, acts: np.ndarray, method: str, clock: Any = time.thread_time
+) -> tuple[float, float]:
+    """Step ``vec`` through ``acts`` (steps, K, 3), then close it; seconds of ``clock`` per
+    world step inside the backend's ``method`` (the physics) and outside it (the rest).
+    The default, ``time.thread_time``, is CPU time, which a busy machine barely inflates."""
     inner = [0.0]
     raw = getattr(vec.backend, method)
 
     def timed(*args: Any) -> Any:
-        t = time.thread_time()
+        t = clock()
         try:
             return raw(*args)
         finally:
-            inner[0] += time.thread_time() - t
+            inner[0] += clock() - t
 
     setattr(vec.backend, method, timed)
-    t0 = time.thread_time()
+    t0 = clock()
     for a in acts:
         vec.step(a)
     n = acts.shape[0] * acts.shape[1]
-    total = (time.thread_time() - t0) / n
+    total = (clock() - t0) / n
     vec.close()
     return inner[0] / n, total - inner[0] / n
+
+
+def physics_scaling(
+    env_id: str, k: int, steps: int, kwargs: dict[str, Any], rounds: int = 3
+) -> dict[str, float]:
+    """How ``mujoco.batch`` alone scales from one thread to all cores.
+
+    ``rounds`` alternating pairs of batched envs (``task_code="batched"`` where the task has it)
+    of ``k`` worlds, on 1 and on ``os.cpu_count()`` threads, step the same ``steps`` random
+    actions; the wall time inside the backend's step gives world steps per second. Returns the
+    best rate of each and their ratio. Wall time, not CPU time: the physics runs on the
+    pool's threads.
+    """
+    import secr_env  # noqa: F401
+    from secr_env.vector import BatchedVectorEnv
+
+    rng = np.random.default_rng(0)
+    acts = rng.uniform(-1, 1, (steps, k, 3)).astype(np.float32)
+    threads = {"one": 1, "all": os.cpu_count() or 1}
+    best = dict.fromkeys(threads, 0.0)
+    for _ in range(rounds):
+        for key, n in threads.items():
+            options = {"nthread": n}
+            try:
+                vec = BatchedVectorEnv(
+                    env_id, k, backend_options=options, task_code="batched", **kwargs
+                )
+            except NotImplementedError:  # not a grasp id
+                vec = BatchedVectorEnv(env_id, k, backend_options=options, **kwargs)
+            vec.reset(seed=0)
+            phys, _ = _physics_and_rest(vec, acts, "step", clock=time.perf_counter)
+            best[key] = max(best[key], 1.0 / phys)
+    return {
+        "one_thread_world_steps_per_s": best["one"],
+        "all_threads_world_steps_per_s": best["all"],
+        "threads": float(threads["all"]),
+        "scaling": best["all"] / best["one"],
+    }
 
 
 def host_accounting(
@@ -225,6 +267,13 @@ def main(argv: list[str] | None = None) -> int:
         default=0,
         metavar="K",
         help="also split CPU time per step for K worlds (see cpu_accounting)",
+    )
+    p.add_argument(
+        "--physics-scaling",
+        type=int,
+        default=0,
+        metavar="K",
+        help="also time mujoco.batch alone for K worlds on 1 thread and on all cores",
     )
     args = p.parse_args(argv)
     ks = [int(x) for x in args.ks.split(",")]
@@ -307,6 +356,16 @@ def main(argv: list[str] | None = None) -> int:
                     flush=True,
                 )
         results["host_accounting"] = {"k": k, **acc_rows}
+    if args.physics_scaling:
+        k = args.physics_scaling
+        sc = physics_scaling(args.env, k, args.steps, kwargs, rounds=args.rounds)
+        results["physics_scaling"] = {"k": k, **sc}
+        print(
+            f"mujoco.batch alone, K={k}: {sc['one_thread_world_steps_per_s']:.0f} world steps/s "
+            f"on 1 thread, {sc['all_threads_world_steps_per_s']:.0f} on "
+            f"{sc['threads']:.0f}: {sc['scaling']:.2f}x",
+            flush=True,
+        )
     results["load_after"] = os.getloadavg()
     print(f"load average after: {results['load_after'][0]:.2f}")
     if args.json:

@@ -137,6 +137,7 @@ def test_vector_benchmark_writes_rates_and_accountings(tmp_path: Path) -> None:
     out = tmp_path / "vector.json"
     argv = ["--env", "SECR-Grasp-v0", "--modes", "single,sync,cpu,cpu-batched", "--ks", "2"]
     argv += ["--steps", "4", "--rounds", "1", "--cpu-accounting", "2", "--host-accounting", "2"]
+    argv += ["--physics-scaling", "2"]
     assert bench_vector.main([*argv, "--json", str(out)]) == 0
     res = json.loads(out.read_text(encoding="utf-8"))
     rates = res["steps_per_s"]
@@ -148,3 +149,5 @@ def test_vector_benchmark_writes_rates_and_accountings(tmp_path: Path) -> None:
         split = res["host_accounting"][key]
         assert split["physics_cpu_s_per_step"] > 0 and split["rest_cpu_s_per_step"] > 0, key
     assert res["cpu_accounting"]["estimated_speedup_2_cores"] > 0
+    scaling = res["physics_scaling"]
+    assert scaling["one_thread_world_steps_per_s"] > 0 and scaling["scaling"] > 0
