@@ -15,7 +15,7 @@ def test_model_command_writes_loadable_scene(tmp_path, capsys):
     printed = capsys.readouterr().out
     assert "248.6 mm" in printed and "kg" in printed
     m = mujoco.MjModel.from_xml_path(str(out))
-    assert m.nu == 3 and m.camera("side_view").id >= 0 and m.geom("floor").id >= 0
+    assert m.nu == 6 and m.camera("side_view").id >= 0 and m.geom("floor").id >= 0
     assert not list(tmp_path.glob(".*partial*"))  # the atomic write left no temporary file
 
 

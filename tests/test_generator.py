@@ -33,7 +33,7 @@ def test_element_counts_follow_from_parameters(variant, overrides):
     assert np.sum(m.jnt_type == mujoco.mjtJoint.mjJNT_SLIDE) == c["slides"]
     assert m.neq == c["eq"]
     assert m.nbody == 1 + c["bodies"]  # + world
-    assert m.ntendon == 3 and m.nu == 3
+    assert m.ntendon == 3 and m.nu == 6  # two poles per servo
     assert m.nv == c["hinges"] + c["slides"]
     # Contraction tendons end at the half-length disk or at the tip.
     end = p.contraction_end_disk()
@@ -167,7 +167,8 @@ def test_forward_kinematics_at_45_degrees_k087_has_bounded_cardan_twist(
 
 
 def _settle_with_bend(sim, fraction, seconds=20.0):
-    sim.data.ctrl[0] = fraction * sim.model.actuator_ctrlrange[0, 1]
+    hi = sim.model.actuator_ctrlrange[sim.idx.actuator, 1]
+    sim.idx.write_servo_ctrl(sim.data.ctrl, np.array([fraction * hi[0], 0.0, 0.0]))
     sim.step(seconds)
     assert sim.warnings() == 0
 
@@ -247,7 +248,8 @@ def test_tight_curl_does_not_interpenetrate(make_sim):
 def test_contraction_shortens_along_axis(variant, make_sim):
     sim = make_sim(variant, gravity=False)
     length0 = sim.params.length_m()
-    sim.data.ctrl[1:] = sim.model.actuator_ctrlrange[1:, 1]
+    hi = sim.model.actuator_ctrlrange[sim.idx.actuator, 1]
+    sim.idx.write_servo_ctrl(sim.data.ctrl, np.array([0.0, hi[1], hi[2]]))
     sim.step(3.0)
     assert sim.warnings() == 0
     p = sim.params
@@ -283,10 +285,10 @@ def test_stands_under_gravity_in_scene(make_sim):
 def test_random_full_range_commands_are_stable(variant, make_sim):
     sim = make_sim(variant, scene=True)
     rng = np.random.default_rng(0)
-    lo, hi = sim.model.actuator_ctrlrange.T
+    lo, hi = sim.model.actuator_ctrlrange[sim.idx.actuator].T
     worst = 0.0
     for _ in range(50):  # a new command every 0.1 s for 5 s
-        sim.data.ctrl[:] = rng.uniform(lo, hi)
+        sim.idx.write_servo_ctrl(sim.data.ctrl, rng.uniform(lo, hi))
         sim.step(0.1)
         assert sim.warnings() == 0
         worst = max(worst, sim.idx.rolling_violation(sim.data))
@@ -304,10 +306,24 @@ def test_servo_force_is_pull_only_and_capped(make_sim):
     sim.data.ctrl[:] = 0.0
     sim.step(0.2)
     assert np.all(sim.idx.tendon_tensions(sim.data) >= 0.0)
-    sim.data.ctrl[0] = sim.model.actuator_ctrlrange[0, 1]
+    hi = sim.model.actuator_ctrlrange[sim.idx.actuator, 1]
+    sim.idx.write_servo_ctrl(sim.data.ctrl, np.array([hi[0], 0.0, 0.0]))
     sim.step(3.0)
     assert sim.idx.tendon_tensions(sim.data)[0] <= p.max_tendon_tension_n() + 1e-9
     assert math.isclose(p.max_tendon_tension_n(), p.stall_torque_nm / p.pulley_radius_m)
+
+
+def test_servo_stall_caps_the_sum_of_both_poles(make_sim):
+    # Contraction servos with 4 rad of travel pull the slides onto their hard stops and keep
+    # pulling: kp x the excess is far above stall, so the tendon-level clamp must act on the
+    # sum of each servo's two actuators (one of which has a negative gain).
+    sim = make_sim("ccecr", gravity=False, contraction_servo_range_rad=4.0)
+    sim.idx.write_servo_ctrl(sim.data.ctrl, np.array([0.0, 4.0, 4.0]))
+    sim.step(2.0)
+    tension = sim.idx.tendon_tensions(sim.data)
+    np.testing.assert_allclose(tension[1:], sim.params.max_tendon_tension_n(), rtol=1e-9)
+    torque = sim.data.sensordata[sim.model.sensor(nm.servo_torque_sensor("contract_a")).adr[0]]
+    assert torque == pytest.approx(sim.params.stall_torque_nm, rel=1e-9)
 
 
 def test_robot_file_compiles_alone():

@@ -91,9 +91,9 @@ def test_unknown_variant_raises():
 @pytest.mark.parametrize("overrides", [{"k": 1.0}, {"n_disks": 2}, {"k": 1.0, "n_disks": 2}])
 def test_valid_edge_values_build_and_simulate(overrides, make_sim):
     sim = make_sim("secr", **overrides)
-    sim.data.ctrl[:] = sim.model.actuator_ctrlrange[:, 1]
+    sim.idx.write_servo_ctrl(sim.data.ctrl, sim.model.actuator_ctrlrange[sim.idx.actuator, 1])
     sim.step(1.0)
     assert sim.warnings() == 0
     assert all(math.isfinite(x) for x in sim.data.qpos)
     assert RobotParams(**overrides).n_disks >= 2
-    assert build_model(sim.params).nu == 3
+    assert build_model(sim.params).nu == 6

@@ -82,7 +82,7 @@ def test_add_info_equals_gymnasiums():
 def test_cpu_grasp_episode_with_contacts_is_bit_identical():
     """Grasp episodes (random objects, sizes, masses, poses per world) through release, hold,
     loss of the object (terminated) and the autoreset that follows."""
-    k, steps = 3, 200  # with this seed and noise every world holds, then drops, by step 180
+    k, steps = 3, 200  # every world holds after release; world 0 lets go at step 170
     vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu")
     ref = _sync("SECR-Grasp-v0", k)
     got_reset, ref_reset = vec.reset(seed=3), ref.reset(seed=3)
@@ -93,6 +93,8 @@ def test_cpu_grasp_episode_with_contacts_is_bit_identical():
     max_contacts, successes, terminations, autoresets = 0, 0, 0, 0
     for t in range(steps):
         a = _grasp_actions(vec, rng)
+        if t >= 170:
+            a[0] = -1.0  # servos to rest: the object falls, the episode terminates
         got, exp = vec.step(a), ref.step(a)
         _assert_same_step(got, exp, t)
         max_contacts = max(max_contacts, int(got[4]["contacts"].max()))

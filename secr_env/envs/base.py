@@ -160,7 +160,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                 v[na:],
                 d.ten_length[s.tendon],
                 self._setpoint_scale * self.sim.setpoint_rad - 1.0,
-                d.actuator_force[s.actuator] * (1.0 / s.pulley_radius_m),
+                s.tensions_from_forces(d.actuator_force),
                 d.site_xpos[s.tip_site],
                 d.site_xmat[s.tip_site, 2::3],
             ]

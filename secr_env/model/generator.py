@@ -170,6 +170,59 @@ def servo_properties(p: RobotParams) -> ServoProperties:
     )
 
 
+def servo_poles(p: RobotParams) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The servo's two poles as ``((tau1, w1), (tau2, w2))``: time constants (s) and weights.
+
+    The horn angle follows the set-point ``u`` through two cascaded first-order lags,
+    ``H(s) = 1 / ((1 + tau1 s)(1 + tau2 s))``. By partial fractions this equals
+    ``w1 / (1 + tau1 s) + w2 / (1 + tau2 s)`` with ``w1 = tau1 / (tau1 - tau2)`` and
+    ``w2 = -tau2 / (tau1 - tau2)``: two MuJoCo ``filterexact`` actuators on the same tendon,
+    fed the same ``ctrl``, whose gains are ``kp w1`` and ``kp w2``. MuJoCo integrates both
+    exactly at the physics rate, in C MuJoCo, ``mujoco.batch`` and MuJoCo Warp alike; since
+    ``w1 / tau1 + w2 / tau2 = 0`` a set-point step moves the horn continuously in angle and
+    in velocity. ``tau2 = 0`` gives one lag (``w2 = 0``); ``tau1 = 0`` an ideal servo.
+    """
+    tau1, tau2 = p.servo_time_constant_s, p.servo_motor_time_constant_s
+    if tau2 == 0.0:
+        return (tau1, 1.0), (0.0, 0.0)
+    return (tau1, tau1 / (tau1 - tau2)), (tau2, -tau2 / (tau1 - tau2))
+
+
+def _add_servo_actuator(
+    spec: mujoco.MjSpec,
+    name: str,
+    tendon: str,
+    pole: tuple[float, float],
+    p: RobotParams,
+    range_rad: float,
+) -> mujoco.MjsActuator:
+    """One pole of a servo: a ``filterexact`` lag of ``ctrl`` (servo angle, rad) with gain
+    ``kp x weight`` on ``tendon``; force in servo N.m (gear -1 / pulley radius)."""
+    tau, weight = pole
+    act = spec.add_actuator(name=name, target=tendon)
+    act.trntype = mujoco.mjtTrn.mjTRN_TENDON
+    act.gear[0] = -1.0 / p.pulley_radius_m
+    if tau > 0.0:
+        act.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+        act.dynprm[0] = tau
+    act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+    act.gainprm[0] = p.tendon_stiffness_n_m * p.pulley_radius_m**2 * weight
+    act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    act.ctrlrange = [0.0, range_rad]
+    return act
+
+
+def servo_step_response(p: RobotParams, t_s: np.ndarray) -> np.ndarray:
+    """Horn angle after a unit set-point step at t = 0, as a fraction of the step, at times
+    ``t_s`` (s, any shape): ``1 - w1 exp(-t / tau1) - w2 exp(-t / tau2)``."""
+    t = np.asarray(t_s, dtype=float)
+    out = np.ones_like(t)
+    for tau, w in servo_poles(p):
+        if tau > 0.0:
+            out -= w * np.exp(-t / tau)
+    return out
+
+
 def _set_inertial(body: mujoco.MjsBody, mass: float, inertia: np.ndarray) -> None:
     body.explicitinertial = True
     body.mass = mass
@@ -321,6 +374,7 @@ def add_robot(
         name=nm.TIP_SITE, pos=[0.0, 0.0, radii[-1]], size=[0.003, 0, 0], rgba=[0.1, 0.8, 0.1, 1.0]
     )
 
+    poles = servo_poles(p)
     for i, tendon in enumerate(nm.TENDONS):
         ten = spec.add_tendon(
             name=tendon, rgba=list(TENDON_RGBA[tendon]), width=2.0 * p.tendon_hole_radius_m
@@ -328,20 +382,16 @@ def add_robot(
         ten.armature = p.tendon_armature_kg
         for n in routed[tendon]:
             ten.wrap_site(nm.tendon_site(tendon, n))
-        act = spec.add_actuator(name=nm.ACTUATORS[i], target=tendon)
-        act.trntype = mujoco.mjtTrn.mjTRN_TENDON
-        act.gear[0] = -1.0 / p.pulley_radius_m
-        # f = kp (angle - (gear * L - gear * L_rest)) - kv d(gear L)/dt, in servo N.m
+        # The servo's stall torque caps the sum of its two actuators (a tendon only pulls).
+        ten.actfrclimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        ten.actfrcrange = [0.0, p.stall_torque_nm]
+        # f = kp (horn angle - (gear * L - gear * L_rest)) - kv d(gear L)/dt, in servo N.m,
+        # where horn angle = w1 a1 + w2 a2 (see servo_poles); the bias sits on the first actuator.
         kp = p.tendon_stiffness_n_m * p.pulley_radius_m**2
         kv = p.tendon_damping_n_s_m * p.pulley_radius_m**2
-        act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
-        act.gainprm[0] = kp
+        act = _add_servo_actuator(spec, nm.ACTUATORS[i], tendon, poles[0], p, sp.range_rad[i])
         act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
         act.biasprm[:3] = [-kp * sp.rest_length_m[i] / p.pulley_radius_m, -kp, -kv]
-        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        act.ctrlrange = [0.0, sp.range_rad[i]]
-        act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        act.forcerange = [0.0, p.stall_torque_nm]
         spec.add_sensor(
             name=nm.tendon_length_sensor(tendon),
             type=mujoco.mjtSensor.mjSENS_TENDONPOS,
@@ -349,11 +399,14 @@ def add_robot(
             objname=tendon,
         )
         spec.add_sensor(
-            name=nm.actuator_force_sensor(nm.ACTUATORS[i]),
-            type=mujoco.mjtSensor.mjSENS_ACTUATORFRC,
-            objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
-            objname=nm.ACTUATORS[i],
+            name=nm.servo_torque_sensor(tendon),
+            type=mujoco.mjtSensor.mjSENS_TENDONACTFRC,
+            objtype=mujoco.mjtObj.mjOBJ_TENDON,
+            objname=tendon,
         )
+    # The second poles after all first ones: ctrl[:3] stays the three servos in action order.
+    for i, tendon in enumerate(nm.TENDONS):
+        _add_servo_actuator(spec, nm.SERVO_POLE2_ACTUATORS[i], tendon, poles[1], p, sp.range_rad[i])
     spec.add_sensor(
         name=nm.SENSOR_TIP_POS,
         type=mujoco.mjtSensor.mjSENS_FRAMEPOS,
@@ -387,6 +440,7 @@ def build_robot_spec(p: RobotParams) -> mujoco.MjSpec:
     spec.modelname = f"{p.name}_robot"
     configure_options(spec, p)
     add_robot(spec, spec.worldbody, p)
+    set_contact_time_constant(spec, p)
     _add_home_key(spec)
     return spec
 
@@ -428,8 +482,21 @@ def build_scene_spec(p: RobotParams, scene: str = "scene.xml") -> mujoco.MjSpec:
     if mount is None:
         raise ValueError(f"scene {scene!r} has no body named {nm.MOUNT!r}")
     add_robot(spec, mount, p, quat=HANG_DOWN_QUAT)
+    set_contact_time_constant(spec, p)
     _add_home_key(spec)
     return spec
+
+
+def set_contact_time_constant(spec: mujoco.MjSpec, p: RobotParams) -> None:
+    """Give every geom of ``spec`` the contact time constant of ``p`` (damping ratio 1).
+
+    MuJoCo mixes the ``solref`` of the two geoms of a contact, so the robot's disks and the
+    objects they touch all need it. The soft default (0.02 s) is mass-scaled: on the 1.1 g
+    SECR tip disk it is about 300 N/m, against the kN/m of a printed TPU wall.
+    """
+    solref = [p.contact_time_constant(), 1.0]
+    for geom in spec.geoms:
+        geom.solref = solref
 
 
 def _add_home_key(spec: mujoco.MjSpec) -> None:

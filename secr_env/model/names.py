@@ -15,7 +15,12 @@ TENDONS = ("bend", "contract_a", "contract_b")
 """Tendon names in action order: bending, contraction A, contraction B."""
 
 ACTUATORS = tuple(f"servo_{t}" for t in TENDONS)
-"""Servo actuator names in action order."""
+"""Servo actuator names in action order: the position loop on each tendon, with the servo's
+dominant pole (see :func:`secr_env.model.generator.servo_poles`)."""
+
+SERVO_POLE2_ACTUATORS = tuple(f"servo_{t}_pole2" for t in TENDONS)
+"""Companion actuators carrying each servo's second pole; they take the same ``ctrl`` as
+:data:`ACTUATORS` (write both with :meth:`secr_env.sim.RobotIndex.write_servo_ctrl`)."""
 
 SENSOR_TIP_POS = "tip_pos_world"
 SENSOR_TIP_QUAT = "tip_quat_world"
@@ -69,8 +74,10 @@ def tendon_length_sensor(tendon: str) -> str:
     return f"{tendon}_length"
 
 
-def actuator_force_sensor(actuator: str) -> str:
-    return f"{actuator}_torque"
+def servo_torque_sensor(tendon: str) -> str:
+    """Servo shaft torque on ``tendon``, N.m: the sum of its two actuators after the stall
+    clamp (tension = torque / pulley radius)."""
+    return f"{tendon}_servo_torque"
 
 
 def object_contact_sensor(obj: str, partner: str) -> str:

@@ -105,10 +105,17 @@ class RobotParams:
     """Joint damping over stiffness (relaxation time of one joint), s; TPU is lossy."""
     tpu_friction: float = 0.8
     """Sliding friction coefficient of TPU on typical objects (dimensionless)."""
-    contact_patch_ratio: float = 0.5
+    contact_patch_ratio: float = 1.0
     """Rolling-friction length of a disk's contact as a fraction of its outer radius. A rigid
-    disk touches a surface at a point, the printed TPU link over a patch as wide as the tube;
-    the patch resists tipping of a held object (torque up to this length x normal force)."""
+    disk touches a surface at a point, the printed TPU link over a patch as wide as the tube
+    (ratio 1: the tube's radius); the patch resists tipping of a held object (torque up to
+    this length x normal force)."""
+    contact_time_constant_s: float = 0.0
+    """Time constant of the scene's contacts (MuJoCo ``solref[0]``, damping ratio 1), s.
+    0 (default) = two timesteps, the stiffest MuJoCo integrates stably. MuJoCo scales contact
+    stiffness with the bodies' effective mass, so its default 0.02 s gave the 1.1 g SECR tip
+    disk about 300 N/m and a held box sank 2.2 mm into it; a printed TPU 95A wall
+    (26 MPa) is orders of magnitude stiffer than either setting."""
 
     # --- tendons and servos -------------------------------------------------------------
     bend_tendon_azimuth_rad: float = 0.0
@@ -129,6 +136,14 @@ class RobotParams:
     contraction_servo_range_rad: float = 0.0
     """Contraction servo travel, rad. 0 (default) = derived: the angle that closes every
     contracted notch plus 10 %."""
+    servo_time_constant_s: float = 0.07
+    """Dominant time constant of the servo's position response, s (first of two real poles;
+    0 = ideal servo: the horn follows the set-point at once). With the second pole below,
+    about 2 Hz of -3 dB bandwidth: a 35 kg.cm hobby servo's position loop. See
+    :func:`secr_env.model.generator.servo_step_response`."""
+    servo_motor_time_constant_s: float = 0.03
+    """Second, faster pole of the servo's position response (motor and gear train), s;
+    0 = first-order servo. Must be below 0.9 x ``servo_time_constant_s``."""
     tendon_stiffness_n_m: float = 2.0e4
     """Series stiffness of steel strand plus servo position loop, along the tendon, N/m."""
     tendon_damping_n_s_m: float = 100.0
@@ -201,6 +216,11 @@ class RobotParams:
     def max_tendon_tension_n(self) -> float:
         """Tendon tension at servo stall, N."""
         return self.stall_torque_nm / self.pulley_radius_m
+
+    def contact_time_constant(self) -> float:
+        """Contact ``solref`` time constant in use, s (``contact_time_constant_s`` or, when 0,
+        two timesteps)."""
+        return self.contact_time_constant_s or 2.0 * self.timestep_s
 
     def replace(self, **changes: Any) -> RobotParams:
         """Return a copy with ``changes`` applied (validated; unknown names raise ValueError)."""
@@ -288,6 +308,17 @@ def _validate(p: RobotParams) -> None:
     _check_real(p, "servo_speed_rad_s", 0.0, 1e4, unit="rad/s")
     _check_real(p, "bend_servo_range_rad", 0.0, 100.0, lo_open=False, unit="rad")
     _check_real(p, "contraction_servo_range_rad", 0.0, 100.0, lo_open=False, unit="rad")
+    _check_real(p, "servo_time_constant_s", 0.0, 1.0, lo_open=False, unit="s")
+    _check_real(p, "servo_motor_time_constant_s", 0.0, 1.0, lo_open=False, unit="s")
+    tau1, tau2 = p.servo_time_constant_s, p.servo_motor_time_constant_s
+    if tau2 > 0.0 and not tau2 < 0.9 * tau1:
+        _fail(
+            "servo_motor_time_constant_s",
+            tau2,
+            f"0 or (0, {0.9 * tau1:g}) s: below 0.9 x servo_time_constant_s={tau1:g} s "
+            "(the two poles must be distinct and the motor's the faster)",
+        )
+    _check_real(p, "contact_time_constant_s", 0.0, 1.0, lo_open=False, unit="s")
     _check_real(p, "tendon_stiffness_n_m", 0.0, 1e9, unit="N/m")
     _check_real(p, "tendon_damping_n_s_m", 0.0, 1e7, lo_open=False, unit="N.s/m")
     _check_real(p, "tendon_armature_kg", 0.0, 1e3, lo_open=False, unit="kg")

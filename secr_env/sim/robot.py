@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from secr_env.model import names as nm
+from secr_env.model.generator import servo_poles
 from secr_env.model.params import RobotParams
 
 
@@ -37,7 +38,15 @@ class RobotIndex:
     tendon: np.ndarray
     """(3,) tendon ids in action order."""
     actuator: np.ndarray
-    """(3,) actuator ids in action order."""
+    """(3,) servo actuator ids in action order (first pole, with the position loop)."""
+    actuator_pole2: np.ndarray
+    """(3,) companion actuator ids (second pole); same ``ctrl`` as :attr:`actuator`."""
+    servo_act: np.ndarray
+    """(2, 3) ``act`` addresses of both poles of each servo."""
+    servo_weights: np.ndarray
+    """(2,) partial-fraction weights of the two poles (horn angle = w @ act)."""
+    servo_taus_s: np.ndarray
+    """(2,) time constants of the two poles, s (0 = no lag)."""
     tip_site: int
     base_site: int
     pulley_radius_m: float
@@ -56,6 +65,9 @@ class RobotIndex:
         b_ids = np.array([[jid(nm.roll_hinge(j, ax, "b")) for ax in axes] for j in range(nj)])
         s_ids = np.array([jid(nm.contraction_slide(j)) for j in range(nj)])
         r = np.array(params.rolling_radii_m())
+        actuator = np.array([model.actuator(a).id for a in nm.ACTUATORS])
+        pole2 = np.array([model.actuator(a).id for a in nm.SERVO_POLE2_ACTUATORS])
+        poles = servo_poles(params)
         return cls(
             params=params,
             axes=axes,
@@ -68,7 +80,11 @@ class RobotIndex:
             slide_dof=model.jnt_dofadr[s_ids],
             radius_ratio=r[:-1] / r[1:],
             tendon=np.array([model.tendon(t).id for t in nm.TENDONS]),
-            actuator=np.array([model.actuator(a).id for a in nm.ACTUATORS]),
+            actuator=actuator,
+            actuator_pole2=pole2,
+            servo_act=np.stack([model.actuator_actadr[actuator], model.actuator_actadr[pole2]]),
+            servo_weights=np.array([w for _, w in poles]),
+            servo_taus_s=np.array([tau for tau, _ in poles]),
             tip_site=model.site(nm.TIP_SITE).id,
             base_site=model.site(nm.BASE_SITE).id,
             pulley_radius_m=params.pulley_radius_m,
@@ -108,7 +124,28 @@ class RobotIndex:
 
     def tendon_tensions(self, data: mujoco.MjData) -> np.ndarray:
         """Tendon tensions from the servos (>= 0), N, shape (3,)."""
-        return data.actuator_force[self.actuator] / self.pulley_radius_m
+        return self.tensions_from_forces(data.actuator_force)
+
+    def tensions_from_forces(self, actuator_force: np.ndarray) -> np.ndarray:
+        """Tendon tensions (N, shape (..., 3)) from ``actuator_force`` (N.m, shape (..., nu)):
+        both poles of each servo (MuJoCo has applied the stall clamp to their sum)."""
+        f = actuator_force[..., self.actuator] + actuator_force[..., self.actuator_pole2]
+        return f * (1.0 / self.pulley_radius_m)
+
+    def servo_angles(self, data: mujoco.MjData) -> np.ndarray:
+        """Horn angle of each servo, rad, shape (3,): the set-point after the servo's lags
+        (with no lag, the ``ctrl`` itself)."""
+        if self.servo_taus_s[0] == 0.0:
+            return data.ctrl[self.actuator].copy()
+        if self.servo_taus_s[1] == 0.0:
+            return data.act[self.servo_act[0]].copy()
+        return self.servo_weights @ data.act[self.servo_act]
+
+    def write_servo_ctrl(self, ctrl: np.ndarray, angles_rad: np.ndarray) -> None:
+        """Write servo set-points ``angles_rad`` (rad, shape (..., 3)) into ``ctrl`` (shape
+        (..., nu), e.g. ``data.ctrl`` or a batch of them): both poles of every servo."""
+        ctrl[..., self.actuator] = angles_rad
+        ctrl[..., self.actuator_pole2] = angles_rad
 
     def tip_pos(self, data: mujoco.MjData) -> np.ndarray:
         """Tip position in the world frame, m, shape (3,)."""

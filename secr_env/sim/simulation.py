@@ -3,7 +3,10 @@
 :class:`Simulation` owns one ``MjModel``/``MjData`` pair, compiled once; :meth:`reset` restores
 the initial state without recompiling. Servo commands are rate limited here, once per control
 step (sampled rate limiter): the set-point moves towards the command by at most
-``servo_speed_rad_s * control_dt`` per control step.
+``servo_speed_rad_s * control_dt`` per control step. The servo's own response to its set-point
+(two lags, :func:`secr_env.model.generator.servo_poles`) is part of the MuJoCo model and is
+integrated at the physics rate; since its impulse response is positive, the horn never turns
+faster than the rate-limited set-point.
 """
 
 from __future__ import annotations
@@ -119,7 +122,7 @@ class Simulation:
         silently reset.
         """
         self.setpoint_rad = self.next_setpoint(target_rad)
-        self.data.ctrl[self.idx.actuator] = self.setpoint_rad
+        self.idx.write_servo_ctrl(self.data.ctrl, self.setpoint_rad)
         before = self._warning_count()
         for _ in range(self.frame_skip):
             t = self.data.time
@@ -163,5 +166,5 @@ class Simulation:
             self.model, self.data, np.asarray(state[:-3]), mujoco.mjtState.mjSTATE_INTEGRATION
         )
         self.setpoint_rad = np.array(state[-3:], dtype=float)
-        self.data.ctrl[self.idx.actuator] = self.setpoint_rad
+        self.idx.write_servo_ctrl(self.data.ctrl, self.setpoint_rad)
         mujoco.mj_forward(self.model, self.data)

@@ -208,7 +208,7 @@ class BatchedVectorEnv(SyncVectorEnv):
             self._servo_range_rad[ids],
         )
         ctrl = np.stack([s.data.ctrl for s in sims])
-        ctrl[:, self.sims[0].idx.actuator] = setpoints
+        self.sims[0].idx.write_servo_ctrl(ctrl, setpoints)
         ok = self.backend.step(ids, ctrl)
         for row, i in enumerate(ids):
             self._pending[i] = _Pending(targets[row], setpoints[row], bool(ok[row]))
@@ -304,8 +304,10 @@ class BatchedVectorEnv(SyncVectorEnv):
         setpoints = rate_limited_setpoints(
             self._setpoints[ids], targets, self._max_servo_step[ids], self._servo_range_rad[ids]
         )
-        self._ctrl[ids[:, None], self.sims[0].idx.actuator] = setpoints
-        ok = self.backend.step(ids, self._ctrl[ids])
+        ctrl = self._ctrl[ids]
+        self.sims[0].idx.write_servo_ctrl(ctrl, setpoints)
+        self._ctrl[ids] = ctrl
+        ok = self.backend.step(ids, ctrl)
         state = self.backend.batch_state()
         unstable = ~ok
         if self.backend_name == "cpu":

@@ -55,8 +55,8 @@ class BatchedGraspTask:
         self._hinge_a, self._hinge_b = idx.hinge_a_qpos.ravel(), idx.hinge_b_qpos.ravel()
         self._hinge_a_dof, self._hinge_b_dof = idx.hinge_a_dof.ravel(), idx.hinge_b_dof.ravel()
         self._slide_qpos, self._slide_dof = idx.slide_qpos, idx.slide_dof
-        self._tendon, self._actuator, self._tip = idx.tendon, idx.actuator, idx.tip_site
-        self._inv_pulley = 1.0 / idx.pulley_radius_m
+        self._tendon, self._tip = idx.tendon, idx.tip_site
+        self._tensions = idx.tensions_from_forces
         self._rest_length = idx.rest_length_m
         self._setpoint_scale = w0._setpoint_scale
         self._low, self._high = w0.observation_space.low, w0.observation_space.high
@@ -262,7 +262,7 @@ class BatchedGraspTask:
             -v[:, self._slide_dof],
             s.ten_length[ids][:, self._tendon],
             self._setpoint_scale * setpoints - 1.0,
-            s.actuator_force[ids][:, self._actuator] * self._inv_pulley,
+            self._tensions(s.actuator_force[ids]),
             s.site_xpos[ids, self._tip],
             s.site_xmat[ids, self._tip, 2::3],
             s.xpos[ids, body],
