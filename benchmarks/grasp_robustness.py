@@ -132,14 +132,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f"secr-env: error: {exc}", file=sys.stderr)
         return 2
     if args.episodes < 1 or args.jobs < 1 or not isinstance(env_kwargs, dict):
-        print("secr-env: error: --episodes and --jobs must be >= 1, --env-kwargs a JSON object",
-              file=sys.stderr)
+        print(
+            "secr-env: error: --episodes and --jobs must be >= 1, --env-kwargs a JSON object",
+            file=sys.stderr,
+        )
         return 2
     cells = []
     for env_id in args.envs.split(","):
         for obj in args.objects.split(","):
             for s in noises:
-                cells.append((env_id, obj, args.episodes, args.seed, s, None, args.cone, env_kwargs))
+                cells.append(
+                    (env_id, obj, args.episodes, args.seed, s, None, args.cone, env_kwargs)
+                )
             for d in offsets:
                 for axis in "xyz":
                     for sign in (1.0, -1.0):

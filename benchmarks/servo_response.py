@@ -42,7 +42,11 @@ def _run(overrides: dict, commands: list[np.ndarray]) -> np.ndarray:
         for _ in range(sim.frame_skip):
             mujoco.mj_step(sim.model, sim.data)
             rows.append(
-                np.r_[sim.data.time - t0, sim.idx.tendon_tensions(sim.data)[0], sim.idx.tip_pos(sim.data)]
+                np.r_[
+                    sim.data.time - t0,
+                    sim.idx.tendon_tensions(sim.data)[0],
+                    sim.idx.tip_pos(sim.data),
+                ]
             )
     return np.array(rows)
 
@@ -66,12 +70,17 @@ def main(argv: list[str] | None = None) -> int:
     noise = [LEVEL + [rng.normal(0.0, 0.03), 0.0, 0.0] for _ in range(75)]
     step = [LEVEL + [0.05, 0.0, 0.0]] * 25
     dt = preset("secr").timestep_s
-    runs = {(m, c): _run(o, cmds) for m, o in MODELS.items() for c, cmds in (("step", step), ("noise", noise))}
+    runs = {
+        (m, c): _run(o, cmds)
+        for m, o in MODELS.items()
+        for c, cmds in (("step", step), ("noise", noise))
+    }
     out = {f"{m}/{c}": _metrics(r, dt) for (m, c), r in runs.items()}
     for key, v in out.items():
         print(
             f"{key:12s} tension mean {v['tension_mean_n']:6.2f} N  max {v['tension_max_n']:6.2f} N"
-            f"  slack {100 * v['slack_fraction']:5.1f} %  tip acc RMS {v['tip_acc_rms_m_s2']:7.2f} m/s^2"
+            f"  slack {100 * v['slack_fraction']:5.1f} %"
+            f"  tip acc RMS {v['tip_acc_rms_m_s2']:7.2f} m/s^2"
         )
     if args.json:
         write_text_atomic(args.json, json.dumps(out, indent=1))
@@ -82,10 +91,13 @@ def main(argv: list[str] | None = None) -> int:
         import matplotlib.pyplot as plt
 
         fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), constrained_layout=True)
-        for ax, cond, title in zip(axes, ("step", "noise"), ("command step +0.05", "noise std 0.03"), strict=True):
-            for m, style in (("ideal", "-"), ("servo", "-")):
+        for ax, cond, title in zip(
+            axes, ("step", "noise"), ("command step +0.05", "noise std 0.03"), strict=True
+        ):
+            for m in ("ideal", "servo"):
                 r = runs[(m, cond)]
-                ax.plot(r[:, 0], r[:, 1], style, lw=1, label="ideal servo" if m == "ideal" else "two-pole servo")
+                label = "ideal servo" if m == "ideal" else "two-pole servo"
+                ax.plot(r[:, 0], r[:, 1], lw=1, label=label)
             ax.set_title(f"SECR bend tendon, {title}")
             ax.set_xlabel("time (s)")
             ax.set_ylabel("tension (N)")

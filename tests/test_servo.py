@@ -71,7 +71,9 @@ def test_horn_velocity_is_continuous_and_bounded_by_the_rate_limit():
     sim = Simulation(preset("secr", gravity=False))
     dt = sim.model.opt.timestep
     # A full-range command: the rate limiter raises the set-point by 0.16 rad per control step.
-    angles = _physics_steps(sim, [sim.servo_range_rad] * 40, lambda: sim.idx.servo_angles(sim.data)[0])
+    angles = _physics_steps(
+        sim, [sim.servo_range_rad] * 40, lambda: sim.idx.servo_angles(sim.data)[0]
+    )
     v = np.diff(angles) / dt
     acc = np.diff(v) / dt
     # The set-point is a staircase of 0.16 rad per 20 ms; its ripple after the lags is 0.5 %.

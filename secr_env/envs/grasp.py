@@ -75,10 +75,7 @@ class GraspEnv(RollingDiskEnv):
     ``observation="object"`` (12 values): the object's position at reset (m), half extents (m)
     and type (one-hot, 4), the phase and the fraction of the episode elapsed; nothing that the
     robot's motion changes. A policy on it is a learned feed-forward grasp conditioned on the
-    object. This exists because in this surrogate a wrap does not survive servo jitter: scripted
-    commands plus noise of std 0.03 (1.5 % of the range) per step held 0 of 12 objects (0.75
-    without noise) - the jittering arm creeps off the clamped object - and a policy fed back
-    the arm's vibrating state jitters its commands in just that way.
+    object (open loop, like the scripted grasps).
 
     ## Rewards
     ``contact = w_contact * min(contacts, 20) / 20`` (wrap the object);

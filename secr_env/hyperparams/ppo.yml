@@ -25,9 +25,10 @@ SECR-Contract-v0: {}
 CCECR-Contract-v0: {}
 # Grasp (trained with env kwargs {"observation": "object"}, see GraspEnv): the wrap chosen in
 # the first 2 s pays off in the hold phase 3-5 s later, hence the longer horizon (gamma 0.995,
-# 1024-step rollouts). A wrap survives a constant offset of the commands but not per-step noise
-# (std 0.03 already loses it), so exploration is state-dependent (gSDE) with the noise matrix
-# drawn once per rollout (sde_sample_freq -1): each episode explores a smooth perturbed
+# 1024-step rollouts). These settings were chosen on the earlier ideal-servo physics, where
+# per-step noise of std 0.03 lost every wrap; they are kept until PPO is re-tuned on the
+# two-pole servo (docs/grasp-physics.md). Exploration is state-dependent (gSDE) with the noise
+# matrix drawn once per rollout (sde_sample_freq -1): each episode explores a smooth perturbed
 # profile. gSDE's action noise is exp(log_std) times the norm of the 128 latent features:
 # log_std -2 gave std 0.58, which drops every grasp; -5 gives about 0.03. Rewards stay
 # unnormalised so that a scripted warm start (--pretrain-scripted) can fit the value function
