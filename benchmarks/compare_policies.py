@@ -25,6 +25,7 @@ import numpy as np
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
 from secr_env.policies import GraspPolicy
+from secr_env.tasks.grasp import robot_family
 from secr_env.training.evaluation import wilson_interval
 
 
@@ -52,7 +53,7 @@ def run(
     for i in range(episodes):
         obs, info = env.reset(seed=seed + i)
         if policy == "scripted":
-            variant = "ccecr" if env.unwrapped.params.k == 1.0 else "secr"
+            variant = robot_family(env.unwrapped.params.k)
             script = GraspPolicy.for_object(info["object"], variant)
         done, ret = False, 0.0
         while not done:

@@ -23,6 +23,7 @@ import numpy as np
 from secr_env._checks import check_int
 from secr_env.envs.grasp import GraspEnv
 from secr_env.policies.scripted import GraspPolicy
+from secr_env.tasks.grasp import robot_family
 from secr_env.vector import BatchedVectorEnv
 
 
@@ -142,7 +143,7 @@ def measure_agreement(
         for i, r in enumerate(refs):
             r.reset(seed=seed + i)
         vec.reset(seed=seed)
-        variant = "secr" if refs[0].unwrapped.params.k < 1.0 else "ccecr"
+        variant = robot_family(refs[0].unwrapped.params.k)
         policies = [GraspPolicy.for_object(r.unwrapped.active, variant) for r in refs]
         ended = False
         for t in range(end_step):

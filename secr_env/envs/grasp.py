@@ -11,6 +11,7 @@ import numpy as np
 from secr_env._checks import check_choice, check_real
 from secr_env.envs.base import RollingDiskEnv
 from secr_env.tasks.grasp import (
+    GRASP_DESIGNS,
     MASS_RANGE,
     OBJECTS,
     POS_NOISE_M,
@@ -20,25 +21,9 @@ from secr_env.tasks.grasp import (
     distance_m,
     object_half_extents,
     release_support,
+    robot_family,
 )
 
-# Nominal object centre (world frame, m) in the curl of each robot, found by sweeping positions
-# and bending commands with the scripted grasp (see README, "Grasping"). The robot hangs from
-# z = 0.46 m and curls towards +x.
-NOMINAL_POS_M: dict[str, dict[str, tuple[float, float, float]]] = {
-    "secr": {
-        "box": (0.060, 0.0, 0.405),
-        "mouse": (0.060, 0.0, 0.410),
-        "duster": (0.060, 0.0, 0.390),
-        "cylinder": (0.065, 0.0, 0.400),
-    },
-    "ccecr": {
-        "box": (0.050, 0.0, 0.430),
-        "mouse": (0.060, 0.0, 0.440),
-        "duster": (0.040, 0.0, 0.440),
-        "cylinder": (0.045, 0.0, 0.440),
-    },
-}
 # Held = within this distance (m) of where the support let go, touching nothing but the robot.
 # A distance, not a fall: a fall-only test counted an object that the squeezed arm flung
 # upwards at release (5 m/s, 2 m high) as held, and PPO learned to throw objects.
@@ -129,8 +114,8 @@ class GraspEnv(RollingDiskEnv):
         self.held_since_release = True
         self.release_z = 0.0
         self.release_pos = np.zeros(3)
-        variant_key = "secr" if self.params.k < 1.0 else "ccecr"
-        self._nominal = NOMINAL_POS_M[variant_key]
+        designs = GRASP_DESIGNS[robot_family(self.params.k)]
+        self._nominal = {name: d.pos_m for name, d in designs.items()}
 
     def _extra_kwargs(self) -> dict[str, Any]:
         return super()._extra_kwargs() | {

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from secr_env.tasks.grasp import GRASP_DESIGNS
+
 REST = -1.0
 
 
@@ -90,18 +92,10 @@ class ContractBendPolicy(ScriptedPolicy):
         return np.array([b, c, c])
 
 
-# Bending command that wraps each object from its nominal pose (see README, "Grasping"): the
-# SECR cups the object with a partial curl, the CCECR closes its 225 deg arc around it.
-GRASP_LEVEL = {
-    "secr": {"box": 0.2, "mouse": 0.2, "duster": 0.2, "cylinder": 0.3},
-    "ccecr": {"box": 1.0, "mouse": 1.0, "duster": 1.0, "cylinder": 1.0},
-}
-
-
 @dataclass(frozen=True)
 class GraspPolicy(ScriptedPolicy):
     """Wrap: ramp the bending servo to the object's level over ``wrap_s`` and hold it through
-    the release and the hold phase."""
+    the release and the hold phase (levels: :data:`secr_env.tasks.grasp.GRASP_DESIGNS`)."""
 
     name: str = "grasp"
     level: float = 0.2
@@ -110,11 +104,11 @@ class GraspPolicy(ScriptedPolicy):
     @classmethod
     def for_object(cls, obj: str, variant: str = "secr") -> GraspPolicy:
         """The tuned policy for ``obj`` on robot ``variant`` ("secr" or "ccecr")."""
-        if variant not in GRASP_LEVEL:
-            raise ValueError(f"invalid variant={variant!r}: allowed {sorted(GRASP_LEVEL)}")
-        if obj not in GRASP_LEVEL[variant]:
-            raise ValueError(f"invalid object={obj!r}: allowed {sorted(GRASP_LEVEL[variant])}")
-        return cls(level=GRASP_LEVEL[variant][obj])
+        if variant not in GRASP_DESIGNS:
+            raise ValueError(f"invalid variant={variant!r}: allowed {sorted(GRASP_DESIGNS)}")
+        if obj not in GRASP_DESIGNS[variant]:
+            raise ValueError(f"invalid object={obj!r}: allowed {sorted(GRASP_DESIGNS[variant])}")
+        return cls(level=GRASP_DESIGNS[variant][obj].bend_level)
 
     def action_at(self, t: float) -> np.ndarray:
         return np.array([_ramp(t, 0.0, self.wrap_s, REST, self.level), REST, REST])

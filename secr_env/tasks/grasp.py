@@ -34,6 +34,44 @@ MASS_RANGE = (0.8, 1.2)
 SIZE_RANGE = (0.9, 1.1)
 POS_NOISE_M = np.array([0.003, 0.003, 0.003])
 _PARK_Z_M = -1.0  # where the support goes when it is taken away
+
+
+@dataclass(frozen=True)
+class GraspDesign:
+    """Where an object starts and how the scripted grasp wraps it, for one robot."""
+
+    pos_m: tuple[float, float, float]
+    """Nominal object centre in the world frame, m (the robot hangs from z = 0.46 m and curls
+    towards +x)."""
+    bend_level: float
+    """Normalised bending command the scripted wrap ramps to, in [-1, 1]."""
+
+
+#: The scripted grasp of every robot family and object, in one table: nominal pose and bending
+#: level, chosen by grid searches over pose and level with the scripted grasp (seeds 1000+,
+#: docs/grasp-physics.md). The SECR cups the object with a partial curl; the CCECR closes its
+#: arc around it.
+GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
+    "secr": {
+        "box": GraspDesign((0.060, 0.0, 0.405), 0.2),
+        "mouse": GraspDesign((0.060, 0.0, 0.410), 0.2),
+        "duster": GraspDesign((0.060, 0.0, 0.390), 0.2),
+        "cylinder": GraspDesign((0.065, 0.0, 0.400), 0.3),
+    },
+    "ccecr": {
+        "box": GraspDesign((0.040, 0.0, 0.430), 0.7),
+        "mouse": GraspDesign((0.050, 0.0, 0.440), 0.6),
+        "duster": GraspDesign((0.040, 0.0, 0.440), 1.0),
+        "cylinder": GraspDesign((0.045, 0.0, 0.440), 1.0),
+    },
+}
+
+
+def robot_family(k: float) -> str:
+    """``"secr"`` for a log-spiral robot (k < 1), ``"ccecr"`` for constant curvature."""
+    return "secr" if k < 1.0 else "ccecr"
+
+
 #: Contacts whose forces an object's robot contact sensor reports (its ``num``).
 CONTACT_SENSOR_SLOTS = 32
 

@@ -25,6 +25,7 @@ import numpy as np
 
 import secr_env  # noqa: F401 - registers the ids
 from secr_env.policies.scripted import GraspPolicy
+from secr_env.tasks.grasp import robot_family
 
 _VAR_FLOOR = 1e-6
 
@@ -63,7 +64,7 @@ def scripted_demonstrations(
         raise ValueError(f"invalid episodes={episodes}: allowed >= 1")
     env = gym.make(env_id, **(env_kwargs or {}))
     rng = np.random.default_rng(seed)
-    variant = "ccecr" if env.unwrapped.params.k == 1.0 else "secr"
+    variant = robot_family(env.unwrapped.params.k)
     obs_l, act_l, ret_l, objs, wins = [], [], [], [], []
     for i in range(episodes):
         obs, info = env.reset(seed=seed + i)
