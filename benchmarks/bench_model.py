@@ -3,7 +3,7 @@
 What is measured
 ----------------
 Every case builds the robot hanging in the default scene (``build_model(params, scene=True)``,
-floor included) and runs a 5 s *curl*: the bending servo command ``ctrl[0]`` ramps linearly from
+floor included) and runs a 5 s *curl*: the bending servo command (both its actuators) ramps from
 0 to its upper limit over the first 2.5 s and holds for the rest, with ``mujoco.mj_step`` at the
 model's own timestep, one Python call per step (the way an environment steps it). Per case:
 
@@ -64,6 +64,7 @@ import numpy as np  # noqa: E402
 
 from secr_env._io import write_text_atomic  # noqa: E402
 from secr_env.model import RobotParams, build_model, preset  # noqa: E402
+from secr_env.model import names as nm  # noqa: E402
 from secr_env.sim.robot import RobotIndex  # noqa: E402
 
 SIM_SECONDS = 5.0
@@ -173,16 +174,22 @@ class CurlRun:
     mean_solver_iter: float
 
 
+def bend_ctrl(model: mujoco.MjModel) -> list[int]:
+    """``ctrl`` indices of the bending servo (both of its actuators)."""
+    return [model.actuator(n).id for n in nm.servo_actuators(0)]
+
+
 def run_curl(model: mujoco.MjModel, data: mujoco.MjData, ctrl: np.ndarray) -> CurlRun:
     """One timed curl from the home state, one ``mj_step`` per entry of ``ctrl``."""
     _reset(model, data)
+    bend = bend_ctrl(model)
     step = mujoco.mj_step
     ncon = nefc = niter = 0
     solver_niter = data.solver_niter
     c0 = time.thread_time()
     t0 = time.perf_counter()
     for u in ctrl:
-        data.ctrl[0] = u
+        data.ctrl[bend] = u
         step(model, data)
         ncon += data.ncon
         nefc += data.nefc
@@ -228,8 +235,9 @@ def prepare(case: Case) -> Prepared | Result:
     res.nv, res.steps = int(model.nv), n_steps
     _reset(model, data)
     res.initial_ncon = int(data.ncon)
+    bend = bend_ctrl(model)
     for u in ctrl[:WARMUP_STEPS]:
-        data.ctrl[0] = u
+        data.ctrl[bend] = u
         mujoco.mj_step(model, data)
     return Prepared(res, params, model, data, ctrl)
 
@@ -336,6 +344,7 @@ def _split_curl(
 ) -> tuple[float, float, float]:
     """Fallback profile: the curl with mj_step1 / mj_step2 timed separately (perf_counter)."""
     _reset(model, data)
+    bend = bend_ctrl(model)
     clock = time.perf_counter
     t1 = t2 = 0.0
     t0 = clock()
@@ -343,7 +352,7 @@ def _split_curl(
         a = clock()
         mujoco.mj_step1(model, data)  # position, velocity, their sensors
         b = clock()
-        data.ctrl[0] = u
+        data.ctrl[bend] = u
         c = clock()
         mujoco.mj_step2(model, data)  # actuation, acceleration, constraint, integrator
         t1 += b - a

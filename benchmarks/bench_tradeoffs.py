@@ -63,7 +63,7 @@ def curl_once(overrides: dict[str, Any], sim_s: float = 5.0) -> tuple[float, flo
     viol = 0.0
     t0 = time.thread_time()
     for i in range(n):
-        d.ctrl[idx.actuator[0]] = ramp[i]
+        d.ctrl[[idx.actuator[0], idx.actuator_pole2[0]]] = ramp[i]
         mujoco.mj_step(m, d)
         if i % 25 == 0:
             viol = max(viol, idx.rolling_violation(d))

@@ -126,6 +126,7 @@ def run_ours(
     )
     res.n_dof = int(model.nv)
     idx = RobotIndex.from_model(model, p)
+    bend = [idx.actuator[0], idx.actuator_pole2[0]]
     samples = _tip_samples(n_steps, dt)
     step = mujoco.mj_step
     for rep in range(repeats + 1):  # the first pass warms caches up and is not timed
@@ -135,14 +136,14 @@ def run_ours(
         c0, t0 = time.thread_time(), time.perf_counter()
         if rep == repeats:  # last pass: record the tip path (outside the timed passes)
             for i, u in enumerate(ctrl):
-                data.ctrl[0] = u
+                data.ctrl[bend] = u
                 step(model, data)
                 if i in samples:
                     path.append(idx.tip_pos(data).tolist())
             res.tip_path_m = path
             break
         for u in ctrl:
-            data.ctrl[0] = u
+            data.ctrl[bend] = u
             step(model, data)
         wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
         if rep > 0:

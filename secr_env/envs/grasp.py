@@ -45,7 +45,7 @@ class GraspEnv(RollingDiskEnv):
 
     The grasp environments use the ``uniform`` stiffness law by default (the paper's embodied
     curve): with the ``material`` law the tip curls into a tight coil before the middle bends,
-    and in this surrogate that coil does not wrap 5-6 cm objects (pass
+    and no robust scripted wrap of the 5-6 cm objects has been found for it yet (pass
     ``robot={"stiffness_law": "material"}`` to try it).
 
     ## Action Space

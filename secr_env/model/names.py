@@ -22,6 +22,13 @@ SERVO_POLE2_ACTUATORS = tuple(f"servo_{t}_pole2" for t in TENDONS)
 """Companion actuators carrying each servo's second pole; they take the same ``ctrl`` as
 :data:`ACTUATORS` (write both with :meth:`secr_env.sim.RobotIndex.write_servo_ctrl`)."""
 
+
+def servo_actuators(servo: int) -> tuple[str, str]:
+    """Both actuators of servo ``servo`` (0 bending, 1-2 contraction): write a set-point to
+    both (``data.ctrl[[model.actuator(n).id for n in servo_actuators(0)]] = angle``)."""
+    return ACTUATORS[servo], SERVO_POLE2_ACTUATORS[servo]
+
+
 SENSOR_TIP_POS = "tip_pos_world"
 SENSOR_TIP_QUAT = "tip_quat_world"
 KEY_HOME = "home"
