@@ -151,3 +151,26 @@ def test_vector_benchmark_writes_rates_and_accountings(tmp_path: Path) -> None:
     assert res["cpu_accounting"]["estimated_speedup_2_cores"] > 0
     scaling = res["physics_scaling"]
     assert scaling["one_thread_world_steps_per_s"] > 0 and scaling["scaling"] > 0
+
+
+def test_grasp_robustness_reports_rates_and_cone_use(tmp_path):
+    import grasp_robustness
+
+    out = tmp_path / "r.json"
+    argv = ["--envs", "SECR-Grasp-v0", "--objects", "duster", "--episodes", "1", "--seed", "200"]
+    assert grasp_robustness.main([*argv, "--noise", "0", "--cone", "--json", str(out)]) == 0
+    (row,) = json.loads(out.read_text())
+    assert row["episodes"] == 1 and row["held"] in (0, 1) and 0 <= row["ci95"][0] <= 1
+    assert 0.0 <= row["cone_limit_fraction"] <= 1.0
+    assert grasp_robustness.main(["--episodes", "0"]) == 2  # a user error, before any work
+
+
+def test_servo_response_compares_the_ideal_and_the_two_pole_servo(tmp_path):
+    import servo_response
+
+    out = tmp_path / "s.json"
+    assert servo_response.main(["--json", str(out)]) == 0
+    r = json.loads(out.read_text())
+    # the ideal servo's spikes against the lagged servo's smooth tension (docs/grasp-physics.md)
+    assert r["ideal/noise"]["tension_max_n"] > 5 * r["servo/noise"]["tension_max_n"]
+    assert r["servo/noise"]["slack_fraction"] == 0.0
