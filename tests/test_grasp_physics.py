@@ -77,12 +77,14 @@ def test_clamped_wrapped_object_does_not_creep_under_noise(env_id, obj):
     assert touching / 500 >= 0.5
 
 
-def test_scripted_secr_grasp_survives_command_noise():
+@pytest.mark.parametrize("env_id", ["SECR-Grasp-v0", "CCECR-Grasp-v0"])
+def test_scripted_grasp_survives_command_noise(env_id):
     """CI-sized robustness: seeds 200-219 x 4 objects, noise std 0.03 on all three servos.
-    Target >= 0.90 (the ideal servo with soft contacts held 0 of 80)."""
-    env = {obj: gym.make("SECR-Grasp-v0", object=obj) for obj in OBJECTS}
+    Target >= 0.90 (the ideal servo with soft contacts held 0 of 80 for either robot)."""
+    variant = "ccecr" if env_id.startswith("CCECR") else "secr"
+    env = {obj: gym.make(env_id, object=obj) for obj in OBJECTS}
     held = sum(
-        bool(_scripted(env[obj], obj, "secr", seed, noise=0.03)["is_success"])
+        bool(_scripted(env[obj], obj, variant, seed, noise=0.03)["is_success"])
         for obj in OBJECTS
         for seed in range(200, 220)
     )
