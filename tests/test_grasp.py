@@ -19,7 +19,7 @@ def _episode(env, policy):
 
 @pytest.mark.parametrize("obj", OBJECTS)
 def test_scripted_grasp_holds_every_object(obj):
-    # Seeds 2 and 3 are held for every object in the 10-seed evaluation (README table).
+    # Two fixed seeds, each object; held-out rates over 100 seeds: docs/grasp-physics.md.
     env = gym.make("SECR-Grasp-v0", object=obj)
     for seed in (2, 3):
         env.reset(seed=seed)
