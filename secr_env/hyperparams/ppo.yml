@@ -23,28 +23,26 @@ SECR-Bend-v0: {}
 CCECR-Bend-v0: {}
 SECR-Contract-v0: {}
 CCECR-Contract-v0: {}
-# Grasp (trained with env kwargs {"observation": "object"}, see GraspEnv): the wrap chosen in
-# the first 2 s pays off in the hold phase 3-5 s later, hence the longer horizon (gamma 0.995,
-# 1024-step rollouts). These settings were chosen on the earlier ideal-servo physics, where
-# per-step noise of std 0.03 lost every wrap; they are kept until PPO is re-tuned on the
-# two-pole servo (docs/grasp-physics.md). Exploration is state-dependent (gSDE) with the noise
-# matrix drawn once per rollout (sde_sample_freq -1): each episode explores a smooth perturbed
-# profile. gSDE's action noise is exp(log_std) times the norm of the 128 latent features:
-# log_std -2 gave std 0.58, which drops every grasp; -5 gives about 0.03. Rewards stay
-# unnormalised so that a scripted warm start (--pretrain-scripted) can fit the value function
-# to its returns; the small learning rate keeps the warm start.
+# Grasp, from scratch (the full observation, no warm start): the wrap chosen in the first 2 s
+# pays off in the hold phase 3-5 s later, hence the longer horizon (gamma 0.995, 1024-step
+# rollouts). Plain Gaussian exploration with log_std -2 (action std 0.14 per step): on the
+# two-pole servo a wrap survives per-step noise of that size, and the servo's 2 Hz low-pass
+# turns it into smooth horn motion. Rewards stay unnormalised. SECR: 0.85 success in the
+# 20-episode evaluation at 400k steps, seed 0 (docs/grasp-physics.md).
 SECR-Grasp-v0:
-  n_timesteps: 2000000
+  n_timesteps: 1000000
+  n_envs: 1
   n_steps: 1024
   gamma: 0.995
-  learning_rate: 1.0e-4
-  use_sde: true
-  sde_sample_freq: -1
+  learning_rate: 3.0e-4
   normalize: {norm_obs: true, norm_reward: false}
   policy_kwargs:
     net_arch: {pi: [128, 128], vf: [128, 128]}
     activation_fn: Tanh
-    log_std_init: -5.0
+    log_std_init: -2.0
     ortho_init: false
+# CCECR: the defaults. From scratch with the SECR's exploration and network (log_std -2,
+# 128x128) but these defaults' gamma 0.99 and 512-step rollouts, PPO found no CCECR grasp in
+# 200k steps (seed 0); the SECR's horizon is the next thing to try.
 CCECR-Grasp-v0:
   n_timesteps: 3000000
