@@ -27,8 +27,7 @@ CCECR-Contract-v0: {}
 # pays off in the hold phase 3-5 s later, hence the longer horizon (gamma 0.995, 1024-step
 # rollouts). Plain Gaussian exploration with log_std -2 (action std 0.14 per step): on the
 # two-pole servo a wrap survives per-step noise of that size, and the servo's 2 Hz low-pass
-# turns it into smooth horn motion. Rewards stay unnormalised. SECR: 0.85 success in the
-# 20-episode evaluation at 400k steps, seed 0 (docs/grasp-physics.md).
+# turns it into smooth horn motion. Rewards stay unnormalised. Results: docs/grasp-physics.md.
 SECR-Grasp-v0:
   n_timesteps: 1000000
   n_envs: 1

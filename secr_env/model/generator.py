@@ -491,8 +491,7 @@ def set_contact_time_constant(spec: mujoco.MjSpec, p: RobotParams) -> None:
     """Give every geom of ``spec`` the contact time constant of ``p`` (damping ratio 1).
 
     MuJoCo mixes the ``solref`` of the two geoms of a contact, so the robot's disks and the
-    objects they touch all need it. The soft default (0.02 s) is mass-scaled: on the 1.1 g
-    SECR tip disk it is about 300 N/m, against the kN/m of a printed TPU wall.
+    objects they touch all need it (why this value: docs/grasp-physics.md).
     """
     solref = [p.contact_time_constant(), 1.0]
     for geom in spec.geoms:

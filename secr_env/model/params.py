@@ -112,10 +112,9 @@ class RobotParams:
     this length x normal force)."""
     contact_time_constant_s: float = 0.0
     """Time constant of the scene's contacts (MuJoCo ``solref[0]``, damping ratio 1), s.
-    0 (default) = two timesteps, the stiffest MuJoCo integrates stably. MuJoCo scales contact
-    stiffness with the bodies' effective mass, so its default 0.02 s gave the 1.1 g SECR tip
-    disk about 300 N/m and a held box sank 2.2 mm into it; a printed TPU 95A wall
-    (26 MPa) is orders of magnitude stiffer than either setting."""
+    0 (default) = two timesteps, the stiffest MuJoCo integrates stably: MuJoCo scales contact
+    stiffness with the bodies' effective mass, and the gram-scale tip disks need the stiffest
+    setting to come near a printed TPU wall's (docs/grasp-physics.md)."""
 
     # --- tendons and servos -------------------------------------------------------------
     bend_tendon_azimuth_rad: float = 0.0
