@@ -68,3 +68,12 @@ def test_bad_value_exits_with_clear_error(tmp_path):
     assert "k=1.5" in r.stderr and "allowed" in r.stderr
     assert not out.exists()
     assert not (Path(tmp_path) / "MUJOCO_LOG.TXT").exists()
+
+
+def test_top_level_help_lists_every_command():
+    out = subprocess.run(
+        [sys.executable, "-m", "secr_env.cli", "--help"], capture_output=True, text=True
+    )
+    assert out.returncode == 0, out.stderr
+    for cmd in ("model", "demo", "validate", "train", "evaluate", "export"):
+        assert cmd in out.stdout

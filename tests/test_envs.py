@@ -313,3 +313,27 @@ def test_robot_observation_matches_robot_index_read_out(env):
         ]
     )
     np.testing.assert_allclose(u._robot_obs(), expected, rtol=0, atol=1e-12)
+
+
+def test_observation_layout_names_every_index(env):
+    """The layout table covers the observation vector exactly, and its named fields hold what
+    their names say (read back from ``info`` and the state, to float32 rounding)."""
+    u = env.unwrapped
+    layout = u.observation_layout
+    assert len(layout) == env.observation_space.shape[0]
+    np.testing.assert_array_equal(layout.low.astype(np.float32), env.observation_space.low)
+    env.reset(seed=2)
+    for _ in range(5):
+        obs, *_, info = env.step(np.array([0.5, -1.0, -1.0], dtype=np.float32))
+    fields = layout.unpack(obs)
+    assert sum(v.size for v in fields.values()) == obs.size
+    if "tip_pos_world_m" in fields:
+        np.testing.assert_allclose(fields["tip_pos_world_m"], info["tip_pos"], atol=1e-6)
+        np.testing.assert_allclose(
+            fields["tendon_tension_n"], u.idx.tendon_tensions(u.data), rtol=1e-6, atol=1e-5
+        )
+    if "object_pos_world_m" in fields:
+        np.testing.assert_allclose(fields["object_pos_world_m"], info["object_pos"], atol=1e-6)
+        assert fields["contacts"][0] == np.float32(min(info["contacts"], 20) / 20)
+    with pytest.raises(KeyError, match="no observation field"):
+        layout.slice("no_such_field")

@@ -208,10 +208,8 @@ def test_cpu_batched_task_code_sensor_overflow_reads_the_contact_lists(monkeypat
     """With 2 contact-sensor slots a wrap has more robot contacts than slots: those steps read
     the contact lists instead, and the results stay bit-identical to the single envs."""
     import secr_env.tasks.grasp as task_grasp
-    import secr_env.vector.grasp as vector_grasp
 
     monkeypatch.setattr(task_grasp, "CONTACT_SENSOR_SLOTS", 2)
-    monkeypatch.setattr(vector_grasp, "CONTACT_SENSOR_SLOTS", 2)
     k = 2
     kwargs = {"grasp_time_s": 1.5, "hold_time_s": 1.0, "max_episode_steps": 120}
     vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu", task_code="batched", **kwargs)

@@ -18,11 +18,10 @@ from gymnasium import spaces
 from secr_env._checks import check_real
 from secr_env.model.params import RobotParams, preset
 from secr_env.sim.simulation import SceneHook, Simulation, frame_skip_for
+from secr_env.sim.state import BatchState
+from secr_env.tasks.observation import ObservationLayout, RobotObservation, robot_layout
 
-# Observation bounds (finite, so the Box is bounded): rates are clipped to these.
-_MAX_RATE_RAD_S = 50.0
-_MAX_CONTRACTION_RATE_M_S = 1.0
-_MAX_POS_M = 1.0
+_WORLD0 = np.zeros(1, dtype=int)  # the rows of a single environment in the task array code
 
 
 class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -105,13 +104,15 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self._renderer: mujoco.Renderer | None = None
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.sim.control_dt))}
 
-        self._build_state_maps()
+        self._robot_observation = RobotObservation(
+            self.idx, self.model.nq, self.model.nv, self.sim.servo_range_rad
+        )
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
-        lo, hi = self._robot_obs_bounds()
-        tlo, thi = self._task_obs_bounds()
+        #: Which index of the observation holds which quantity.
+        self.observation_layout: ObservationLayout = self._robot_layout() + self._task_layout()
         self.observation_space = spaces.Box(
-            np.concatenate([lo, tlo]).astype(np.float32),
-            np.concatenate([hi, thi]).astype(np.float32),
+            self.observation_layout.low.astype(np.float32),
+            self.observation_layout.high.astype(np.float32),
             dtype=np.float32,
         )
         self._last_action = np.full(3, -1.0)
@@ -119,69 +120,21 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self._length_cache: tuple[float, float] = (-1.0, 0.0)
 
     # --- observation ---------------------------------------------------------------------
-    def _robot_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        p = self.params
-        na = len(self.idx.axes) * p.n_joints
-        nj = p.n_joints
-        ang = np.full(na, 1.2 * p.notch_angle_rad)
-        con = np.array(p.max_contraction_m()) * 1.2
-        tlen = 2.0 * p.length_m()
-        hi = np.concatenate(
-            [
-                ang,
-                np.full(na, _MAX_RATE_RAD_S),
-                con,
-                np.full(nj, _MAX_CONTRACTION_RATE_M_S),
-                np.full(3, tlen),
-                np.ones(3),
-                np.full(3, p.max_tendon_tension_n()),
-                np.full(3, _MAX_POS_M),
-                np.ones(3),
-            ]
-        )
-        lo = -hi
-        lo[2 * na : 2 * na + nj] = -0.2 * con  # contraction is >= 0 but allow limit softness
-        lo[2 * na + 2 * nj : 2 * na + 2 * nj + 3] = 0.0  # tendon lengths
-        lo[2 * na + 2 * nj + 6 : 2 * na + 2 * nj + 9] = 0.0  # tensions
-        return lo, hi
+    def _robot_layout(self) -> ObservationLayout:
+        """The robot part of the observation (override to drop it)."""
+        return robot_layout(self.params, self.idx)
+
+    def _task_layout(self) -> ObservationLayout:
+        """The task part of the observation, after the robot's (override)."""
+        return ObservationLayout(())
+
+    def _state(self) -> BatchState:
+        """This world's physics state as the task code reads it (K = 1)."""
+        return BatchState.from_data(self.data)
 
     def _robot_obs(self) -> np.ndarray:
-        s, d = self.idx, self.data
-        # Rolling angles/contraction and their rates are linear in qpos/qvel: one matrix-vector
-        # product each instead of a dozen small gathers (the observation is on the hot path).
-        q = self._qpos_map @ d.qpos
-        v = self._qvel_map @ d.qvel
-        na = self._n_angles
-        return np.concatenate(
-            [
-                q[:na],
-                v[:na],
-                q[na:],
-                v[na:],
-                d.ten_length[s.tendon],
-                self._setpoint_scale * self.sim.setpoint_rad - 1.0,
-                s.tensions_from_forces(d.actuator_force),
-                d.site_xpos[s.tip_site],
-                d.site_xmat[s.tip_site, 2::3],
-            ]
-        )
-
-    def _build_state_maps(self) -> None:
-        """Matrices taking qpos (qvel) to [rolling angles (J*A), contraction (J)] (rates)."""
-        s, m = self.idx, self.model
-        na = s.hinge_a_qpos.size
-        nj = s.slide_qpos.size
-        qmap = np.zeros((na + nj, m.nq))
-        vmap = np.zeros((na + nj, m.nv))
-        rows = np.arange(na)
-        qmap[rows, s.hinge_a_qpos.ravel()] = 1.0
-        qmap[rows, s.hinge_b_qpos.ravel()] = 1.0
-        vmap[rows, s.hinge_a_dof.ravel()] = 1.0
-        vmap[rows, s.hinge_b_dof.ravel()] = 1.0
-        qmap[na + np.arange(nj), s.slide_qpos] = -1.0
-        vmap[na + np.arange(nj), s.slide_dof] = -1.0
-        self._qpos_map, self._qvel_map, self._n_angles = qmap, vmap, na
-        self._setpoint_scale = 2.0 / self.sim.servo_range_rad
+        """The robot's observation (:func:`~secr_env.tasks.observation.robot_layout`)."""
+        return self._robot_observation(self._state(), _WORLD0, self.sim.setpoint_rad[None])[0]
 
     def _get_obs(self) -> np.ndarray:
         obs = np.concatenate([self._robot_obs(), self._task_obs()])
@@ -193,9 +146,6 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         return np.minimum(np.maximum(obs, space.low), space.high).astype(np.float32)
 
     # --- task hooks (override) -----------------------------------------------------------
-    def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        return np.zeros(0), np.zeros(0)
-
     def _task_obs(self) -> np.ndarray:
         return np.zeros(0)
 
@@ -220,9 +170,14 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self._prev_action = np.full(3, -1.0)
         self._task_reset()
         mujoco.mj_forward(self.model, self.data)
+        return self._reset_result()
+
+    def _reset_result(self) -> tuple[np.ndarray, dict[str, Any]]:
+        """Observation and ``info`` after a reset (override with the task's array code)."""
         return self._get_obs(), self._info({}, False)
 
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+    def _checked_action(self, action: np.ndarray) -> np.ndarray:
+        """``action`` as float64, clipped to [-1, 1]; ``ValueError`` on a bad shape or NaN/inf."""
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (3,):
             raise ValueError(
@@ -234,9 +189,19 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                 f"invalid action {a.tolist()}: NaN or inf (allowed finite values, "
                 "clipped to [-1, 1])"
             )
-        a = np.minimum(np.maximum(a, -1.0), 1.0)
+        return np.minimum(np.maximum(a, -1.0), 1.0)
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        a = self._checked_action(action)
         self.sim.step(self.sim.action_to_angle(a))
         self._prev_action, self._last_action = self._last_action, a
+        return self._step_result(a)
+
+    def _step_result(
+        self, action: np.ndarray
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """``(obs, reward, terminated, truncated, info)`` after the physics step of the clipped
+        ``action`` (override with the task's array code)."""
         if self.sim.unstable:
             terms = {k: 0.0 for k in self._reward_term_names()}
             info = self._info(terms, False)

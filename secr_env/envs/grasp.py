@@ -5,32 +5,23 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from secr_env._checks import check_choice, check_real
 from secr_env.envs.base import RollingDiskEnv
 from secr_env.tasks.grasp import (
     GRASP_DESIGNS,
-    MASS_RANGE,
+    HELD_MAX_DISPLACEMENT_M,
+    MAX_CONTACTS,
     OBJECTS,
-    POS_NOISE_M,
-    SIZE_RANGE,
-    ObjectHandles,
-    configure_objects,
-    distance_m,
-    object_half_extents,
+    OBSERVATIONS,
+    GraspTask,
     release_support,
     robot_family,
 )
+from secr_env.tasks.observation import ObservationLayout
 
-# Held = within this distance (m) of where the support let go, touching nothing but the robot.
-# A distance, not a fall: a fall-only test counted an object that the squeezed arm flung
-# upwards at release (5 m/s, 2 m high) as held, and PPO learned to throw objects.
-HELD_MAX_DISPLACEMENT_M = 0.03
-# Contacts counted in the contact reward and observation (more saturate).
-MAX_CONTACTS = 20
-OBSERVATIONS = ("full", "object")
+__all__ = ["HELD_MAX_DISPLACEMENT_M", "MAX_CONTACTS", "OBSERVATIONS", "GraspEnv"]
 
 
 class GraspEnv(RollingDiskEnv):
@@ -101,21 +92,48 @@ class GraspEnv(RollingDiskEnv):
         self.randomize = bool(randomize)
         self.grasp_time_s, self.hold_time_s = float(grasp_time_s), float(hold_time_s)
         merged = {"stiffness_law": "uniform", **(robot or {})}
+        self._task: GraspTask | None = None
         super().__init__(variant=variant, robot=merged, scene="grasp_scene.xml", **kwargs)
         self._init_kwargs["robot"] = dict(robot or {})
-        self.objects = {n: ObjectHandles.find(self.model, n) for n in OBJECTS}
-        self._robot_geoms = np.zeros(self.model.ngeom, dtype=bool)
-        for b in range(self.model.nbody):
-            if self.model.body(b).name.startswith("disk_"):
-                self._robot_geoms[self.model.body_geomadr[b]] = True
-        self.active = OBJECTS[0]
-        self._contact_cache: tuple[Any, tuple[int, float, bool]] | None = None
-        self.released = False
-        self.held_since_release = True
-        self.release_z = 0.0
-        self.release_pos = np.zeros(3)
+        self.objects = self.task.objects
         designs = GRASP_DESIGNS[robot_family(self.params.k)]
         self._nominal = {name: d.pos_m for name, d in designs.items()}
+
+    @property
+    def task(self) -> GraspTask:
+        """The grasp task's array code, run here for one world (K = 1)."""
+        if self._task is None:  # built on first use: the base constructor asks for the layout
+            self._task = GraspTask(
+                self.model,
+                self.idx,
+                1,
+                self.sim.servo_range_rad,
+                self._weights,
+                self.grasp_time_s,
+                self.hold_time_s,
+                self.observation_mode,
+            )
+        return self._task
+
+    # World 0's task state, by name.
+    @property
+    def active(self) -> str:
+        """The object of this episode."""
+        return OBJECTS[int(self.task.active[0])]
+
+    @property
+    def released(self) -> bool:
+        """Whether the support has been taken away."""
+        return bool(self.task.released[0])
+
+    @property
+    def held_since_release(self) -> bool:
+        return bool(self.task.held[0])
+
+    @property
+    def release_pos(self) -> np.ndarray:
+        """Object position (m, world) when the support let go (its start before)."""
+        return self.task.release_pos[0].copy()
 
     def _extra_kwargs(self) -> dict[str, Any]:
         return super()._extra_kwargs() | {
@@ -126,177 +144,51 @@ class GraspEnv(RollingDiskEnv):
             "observation": self.observation_mode,
         }
 
-    # --- task ------------------------------------------------------------------------------
-    def _task_reset(self) -> None:
-        rng = self.np_random
-        if self.object_choice == "random":
-            self.active = OBJECTS[int(rng.integers(len(OBJECTS)))]
-        else:
-            self.active = self.object_choice
-        pos = np.array(self._nominal[self.active])
-        size_scale = mass_scale = 1.0
-        if self.randomize:
-            pos = pos + rng.uniform(-1.0, 1.0, 3) * POS_NOISE_M
-            size_scale = float(rng.uniform(*SIZE_RANGE))
-            mass_scale = float(rng.uniform(*MASS_RANGE))
-        configure_objects(
-            self.model, self.data, self.objects, self.active, pos, size_scale, mass_scale
-        )
-        self.released = False
-        self.held_since_release = True
-        self.release_z = float(pos[2])
-        self.release_pos = pos.copy()
-        self._start_pos = pos.copy()
-        self._contact_cache = None
+    # --- task: the array code of secr_env.tasks.grasp with K = 1 -------------------------------
+    _ONE = np.zeros(1, dtype=int)
 
-    def _contacts(self) -> tuple[int, float, bool]:
-        """Robot-object contacts, their total normal force (N), and any other object contact.
+    def _robot_layout(self) -> ObservationLayout:
+        return ObservationLayout(())  # the task's layout has the robot part (or not)
 
-        Cached per physics state: reward, observation and info of one step all read it.
-        """
-        key = (self.data.time, self.active)
-        if self._contact_cache is not None and self._contact_cache[0] == key:
-            return self._contact_cache[1]
-        result = self._scan_contacts()
-        self._contact_cache = (key, result)
-        return result
-
-    def _scan_contacts(self) -> tuple[int, float, bool]:
-        h = self.objects[self.active]
-        n, force, other = 0, 0.0, False
-        f6 = np.zeros(6)
-        for i in range(self.data.ncon):
-            c = self.data.contact[i]
-            if h.geom not in (c.geom1, c.geom2):
-                continue
-            partner = c.geom2 if c.geom1 == h.geom else c.geom1
-            if self._robot_geoms[partner]:
-                n += 1
-                mujoco.mj_contactForce(self.model, self.data, i, f6)
-                force += abs(f6[0])
-            else:
-                other = True
-        return n, force, other
-
-    def _displacement(self) -> float:
-        """Distance (m) of the object from where it was released; 0 before release."""
-        if not self.released:
-            return 0.0
-        pos = self.data.xpos[self.objects[self.active].body]
-        return float(distance_m(pos, self.release_pos))
-
-    def _object_z(self) -> float:
-        return float(self.data.xpos[self.objects[self.active].body][2])
+    def _task_layout(self) -> ObservationLayout:
+        return self.task.layout
 
     def _reward_term_names(self) -> tuple[str, ...]:
         return tuple(self._weights)
 
-    def _task_step(self) -> tuple[dict[str, float], bool, bool]:
-        if not self.released and self.data.time >= self.grasp_time_s - 1e-9:
+    def _task_reset(self) -> None:
+        self.task.reset_world(
+            0,
+            self.model,
+            self.data,
+            self.np_random,
+            self.object_choice,
+            self.randomize,
+            self._nominal,
+        )
+
+    def _reset_result(self) -> tuple[np.ndarray, dict[str, Any]]:
+        obs, info = self.task.observe(self._ONE, self._state(), self.sim.setpoint_rad[None])
+        return obs[0], _row(info)
+
+    def _step_result(
+        self, action: np.ndarray
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        ids = self._ONE
+        state = self._state()
+        unstable = np.array([bool(self.sim.unstable)])
+        release = self.task.releasing(ids[~unstable], state.time)
+        if release.size:
             release_support(self.data, self.objects)
-            self.released = True
-            self.release_z = self._object_z()
-            self.release_pos = self.data.xpos[self.objects[self.active].body].copy()
-        n, _, other = self._contacts()
-        moved = self._displacement()
-        # Touching nothing else and staying put: over the hold phase a free fall would drop
-        # metres, so the robot carries it (a momentary gap in the contact list is no loss).
-        held = self.released and not other and moved < HELD_MAX_DISPLACEMENT_M
-        if self.released and not held:
-            self.held_since_release = False
-        lost = self.released and (other or moved >= HELD_MAX_DISPLACEMENT_M)
-        w = self._weights
-        terms = {
-            "contact": w["contact"] * min(n, MAX_CONTACTS) / MAX_CONTACTS,
-            "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
-            "held": w["held"] * float(held),
-            "control": self._control_term(),
-        }
-        success = self.released and self.held_since_release
-        return terms, success, lost
-
-    def _robot_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        if self.observation_mode == "object":
-            return np.zeros(0), np.zeros(0)
-        return super()._robot_obs_bounds()
-
-    def _robot_obs(self) -> np.ndarray:
-        if self.observation_mode == "object":
-            return np.zeros(0)
-        return super()._robot_obs()
-
-    def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        if self.observation_mode == "object":
-            hi = np.concatenate([np.full(3, 1.0), np.full(3, 0.2), np.ones(4), [1.0, 1.0]])
-            lo = -hi
-            lo[3:] = 0.0
-            return lo, hi
-        hi = np.concatenate(
-            [
-                np.full(3, 1.0),
-                np.ones(4),
-                np.full(3, 10.0),
-                np.full(3, 0.2),
-                np.ones(4),
-                [1.0, 1000.0, 1.0, 1.0],
-            ]
+        obs, reward, terminated, info = self.task.step(
+            ids, state, action[None], self.sim.setpoint_rad[None], unstable, release
         )
-        lo = -hi
-        lo[10:] = 0.0
-        return lo, hi
-
-    def _task_obs(self) -> np.ndarray:
-        h = self.objects[self.active]
-        one_hot = np.zeros(len(OBJECTS))
-        one_hot[OBJECTS.index(self.active)] = 1.0
-        episode = self.grasp_time_s + self.hold_time_s
-        if self.observation_mode == "object":
-            return np.concatenate(
-                [
-                    self._start_pos,
-                    object_half_extents(self.model, h),
-                    one_hot,
-                    [float(self.released), min(self.data.time / episode, 1.0)],
-                ]
-            )
-        n, force, _ = self._contacts()
-        return np.concatenate(
-            [
-                self.data.xpos[h.body],
-                self.data.xquat[h.body],
-                self.data.qvel[h.qvel : h.qvel + 3],
-                object_half_extents(self.model, h),
-                one_hot,
-                [
-                    min(n, MAX_CONTACTS) / MAX_CONTACTS,
-                    force,
-                    float(self.released),
-                    min(self.data.time / episode, 1.0),
-                ],
-            ]
-        )
-
-    def _task_info(self) -> dict[str, Any]:
-        n, force, other = self._contacts()
-        return {
-            "object": self.active,
-            "object_pos": self.data.xpos[self.objects[self.active].body].copy(),
-            "released": self.released,
-            "contacts": n,
-            "contact_force": force,
-            "object_drop": max(0.0, self.release_z - self._object_z()) if self.released else 0.0,
-            "object_displacement": self._displacement(),
-        }
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(unstable[0]), _row(info)
 
     def _task_state(self) -> Any:
         h = self.objects[self.active]
         return {
-            "active": self.active,
-            "released": self.released,
-            "held": self.held_since_release,
-            "release_z": self.release_z,
-            "start_pos": self._start_pos.copy(),
-            "release_pos": self.release_pos.copy(),
+            "task": self.task.world_state(0),
             "size": self.model.geom_size[h.geom].copy(),
             "mass": float(self.model.body_mass[h.body]),
             "inertia": self.model.body_inertia[h.body].copy(),
@@ -305,17 +197,30 @@ class GraspEnv(RollingDiskEnv):
         }
 
     def _set_task_state(self, state: Any) -> None:
-        self.active = state["active"]
+        self.task.set_world_state(0, state["task"])
         h = self.objects[self.active]
-        for name, other in self.objects.items():
-            on = name == self.active
-            self.model.body_gravcomp[other.body] = 0.0 if on else 1.0
+        for other in self.objects.values():
+            self.model.body_gravcomp[other.body] = 0.0 if other is h else 1.0
         self.model.geom_size[h.geom] = state["size"]
         self.model.body_mass[h.body] = state["mass"]
         self.model.body_inertia[h.body] = state["inertia"]
         self.model.geom_aabb[h.geom] = state["aabb"]
         self.model.geom_rbound[h.geom] = state["rbound"]
-        self.released, self.held_since_release = state["released"], state["held"]
-        self.release_z = state["release_z"]
-        self._start_pos = np.array(state["start_pos"])
-        self.release_pos = np.array(state["release_pos"])
+
+
+def _row(info: dict[str, Any]) -> dict[str, Any]:
+    """World 0 of a task's batched ``info``, as Python scalars and fresh arrays."""
+    out: dict[str, Any] = {}
+    for key, value in info.items():
+        v = value[0]
+        if isinstance(v, np.ndarray):
+            out[key] = v.copy()
+        elif isinstance(v, np.bool_):
+            out[key] = bool(v)
+        elif isinstance(v, np.integer):
+            out[key] = int(v)
+        elif isinstance(v, np.floating):
+            out[key] = float(v)
+        else:
+            out[key] = v
+    return out

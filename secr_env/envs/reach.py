@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 
 from secr_env.envs.base import RollingDiskEnv
+from secr_env.tasks.observation import ObservationLayout, field
 from secr_env.tasks.reach import reachable_workspace
 
 BEND_SUCCESS_M = 0.005
@@ -53,8 +54,10 @@ class BendEnv(RollingDiskEnv):
         self.target = np.zeros(3)
         self._tip_error = 0.0
 
-    def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        return np.full(6, -1.0), np.full(6, 1.0)
+    def _task_layout(self) -> ObservationLayout:
+        return ObservationLayout(
+            (field("target_pos_world_m", -1.0, 1.0, 3), field("target_minus_tip_m", -1.0, 1.0, 3))
+        )
 
     def _task_obs(self) -> np.ndarray:
         return np.concatenate([self.target, self.target - self.idx.tip_pos(self.data)])
@@ -127,9 +130,11 @@ class ContractEnv(RollingDiskEnv):
         super().__init__(variant=variant, **kwargs)
         self.target_length = self.params.length_m()
 
-    def _task_obs_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+    def _task_layout(self) -> ObservationLayout:
         L = self.params.length_m()
-        return np.array([0.0, -L]), np.array([L, L])
+        return ObservationLayout(
+            (field("target_length_m", 0.0, L, 1), field("length_minus_target_m", -L, L, 1))
+        )
 
     def _task_obs(self) -> np.ndarray:
         length = self.robot_length()

@@ -23,11 +23,21 @@ but do not collide, so the arm can wrap freely.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
 
 from secr_env.model import names as nm
+from secr_env.model.params import RobotParams
+from secr_env.sim.robot import RobotIndex
+from secr_env.sim.state import BatchState
+from secr_env.tasks.observation import (
+    ObservationLayout,
+    RobotObservation,
+    field,
+    robot_layout,
+)
 
 OBJECTS = ("box", "mouse", "duster", "cylinder")
 MASS_RANGE = (0.8, 1.2)
@@ -218,3 +228,371 @@ def distance_m(a: np.ndarray, b: np.ndarray) -> np.ndarray | float:
 def object_half_extents(model: mujoco.MjModel, h: ObjectHandles) -> np.ndarray:
     """Half extents of the object's bounding box in its body frame, m, shape (3,)."""
     return model.geom_aabb[h.geom, 3:].copy()
+
+
+# Held = within this distance (m) of where the support let go, touching nothing but the robot.
+# A distance, not a fall: a fall-only test counted an object that the squeezed arm flung
+# upwards at release (5 m/s, 2 m high) as held, and PPO learned to throw objects.
+HELD_MAX_DISPLACEMENT_M = 0.03
+#: Contacts counted in the contact reward and observation (more saturate).
+MAX_CONTACTS = 20
+#: Values of the grasp task's ``observation`` argument.
+OBSERVATIONS = ("full", "object")
+#: Reward terms, in the order they are summed.
+REWARD_TERMS = ("contact", "drop", "held", "control")
+
+
+def _row_sums(x: np.ndarray) -> np.ndarray:
+    """Sum of each row as numpy sums one 1-D array (pairwise): fancy indexing can return a
+    Fortran-ordered array, whose row sums numpy adds in another order."""
+    return np.ascontiguousarray(x).sum(axis=1)
+
+
+def grasp_layout(params: RobotParams, idx: RobotIndex, observation: str) -> ObservationLayout:
+    """The grasp task's observation: the robot's (``"full"``) then the object's fields."""
+    one_hot = field("object_type", 0.0, 1.0, len(OBJECTS))
+    half = field("object_half_extents_m", 0.0, 0.2, 3)
+    clock = (field("released", 0.0, 1.0, 1), field("episode_fraction", 0.0, 1.0, 1))
+    if observation == "object":
+        return ObservationLayout(
+            (field("object_start_pos_world_m", -1.0, 1.0, 3), half, one_hot, *clock)
+        )
+    return robot_layout(params, idx) + ObservationLayout(
+        (
+            field("object_pos_world_m", -1.0, 1.0, 3),
+            field("object_quat_world", -1.0, 1.0, 4),
+            field("object_vel_world_m_s", -10.0, 10.0, 3),
+            half,
+            one_hot,
+            field("contacts", 0.0, 1.0, 1),
+            field("contact_force_n", 0.0, 1000.0, 1),
+            *clock,
+        )
+    )
+
+
+class GraspTask:
+    """The grasp task of K worlds as array code: reset, release, observation, reward, success.
+
+    A single :class:`~secr_env.envs.grasp.GraspEnv` runs it with K = 1; the batched vector env
+    runs it with K worlds on the backend's :class:`~secr_env.sim.state.BatchState`, so both
+    execute the same floating-point operations (bit-identical on the ``cpu`` backend).
+
+    Args:
+        model: a compiled grasp scene (world 0's; all worlds share its layout).
+        idx: the robot's indices in it.
+        k: number of worlds.
+        servo_range_rad: each servo's travel, rad, (3,).
+        weights: reward weights by term (:data:`REWARD_TERMS`).
+        grasp_time_s, hold_time_s: the phases, s.
+        observation: one of :data:`OBSERVATIONS`.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        idx: RobotIndex,
+        k: int,
+        servo_range_rad: np.ndarray,
+        weights: dict[str, float],
+        grasp_time_s: float,
+        hold_time_s: float,
+        observation: str,
+    ) -> None:
+        self.k = k
+        self.weights = dict(weights)
+        self.grasp_time_s = float(grasp_time_s)
+        self.episode_s = float(grasp_time_s + hold_time_s)
+        self.observation_mode = observation
+        self.layout = grasp_layout(idx.params, idx, observation)
+        self._low, self._high = self.layout.low, self.layout.high
+        self._robot_obs = RobotObservation(idx, model.nq, model.nv, servo_range_rad)
+        self._tip = idx.tip_site
+        self._slide_qpos = idx.slide_qpos
+        self._rest_length = idx.rest_length_m
+        self.objects = {n: ObjectHandles.find(model, n) for n in OBJECTS}
+        handles = [self.objects[n] for n in OBJECTS]
+        self._obj_body = np.array([h.body for h in handles])
+        self._obj_geom = np.array([h.geom for h in handles])
+        self._obj_qvel = np.array([h.qvel for h in handles])
+        self._robot_geoms = np.zeros(model.ngeom, dtype=bool)
+        for b in range(model.nbody):
+            if model.body(b).name.startswith("disk_"):
+                self._robot_geoms[model.body_geomadr[b]] = True
+
+        def sensor_adr(partner: str) -> np.ndarray:
+            names = [nm.object_contact_sensor(n, partner) for n in OBJECTS]
+            return np.array([model.sensor_adr[model.sensor(name).id] for name in names])
+
+        try:  # contact sensors, where the scene has them (add_contact_sensors)
+            self._sensor_robot, self._sensor_any = sensor_adr("robot"), sensor_adr("any")
+        except KeyError:
+            self._sensor_robot = self._sensor_any = None
+        self._names = np.array(OBJECTS, dtype=object)
+        # per-world task state
+        self.active = np.zeros(k, dtype=int)
+        self.start_pos = np.zeros((k, 3))
+        self.half_extents = np.zeros((k, 3))
+        self.released = np.zeros(k, dtype=bool)
+        self.held = np.ones(k, dtype=bool)
+        self.release_z = np.zeros(k)
+        self.release_pos = np.zeros((k, 3))
+        self.last_action = np.full((k, 3), -1.0)
+        self.prev_action = np.full((k, 3), -1.0)
+
+    #: The per-world arrays (first axis the world), copied by :meth:`copy_world`.
+    WORLD_FIELDS = (
+        "active",
+        "start_pos",
+        "half_extents",
+        "released",
+        "held",
+        "release_z",
+        "release_pos",
+        "last_action",
+        "prev_action",
+    )
+
+    def copy_world(self, i: int, other: GraspTask, j: int = 0) -> None:
+        """World ``i`` takes the task state of world ``j`` of ``other``."""
+        for name in self.WORLD_FIELDS:
+            getattr(self, name)[i] = getattr(other, name)[j]
+
+    def world_state(self, i: int) -> dict[str, Any]:
+        """World ``i``'s task state (copies), for :meth:`set_world_state`."""
+        return {name: np.copy(getattr(self, name)[i]) for name in self.WORLD_FIELDS}
+
+    def set_world_state(self, i: int, state: dict[str, Any]) -> None:
+        for name in self.WORLD_FIELDS:
+            getattr(self, name)[i] = state[name]
+
+    # --- reset -----------------------------------------------------------------------------
+    def reset_world(
+        self,
+        i: int,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        rng: np.random.Generator,
+        choice: str,
+        randomize: bool,
+        nominal: dict[str, tuple[float, float, float]],
+    ) -> None:
+        """Draw world ``i``'s object (``choice``: a name or ``"random"``), its pose, size and
+        mass from ``rng``, and set it up in the world's ``model`` and ``data``."""
+        active = OBJECTS[int(rng.integers(len(OBJECTS)))] if choice == "random" else choice
+        pos = np.array(nominal[active])
+        size_scale = mass_scale = 1.0
+        if randomize:
+            pos = pos + rng.uniform(-1.0, 1.0, 3) * POS_NOISE_M
+            size_scale = float(rng.uniform(*SIZE_RANGE))
+            mass_scale = float(rng.uniform(*MASS_RANGE))
+        configure_objects(model, data, self.objects, active, pos, size_scale, mass_scale)
+        self.active[i] = OBJECTS.index(active)
+        self.start_pos[i] = pos
+        self.half_extents[i] = object_half_extents(model, self.objects[active])
+        self.released[i] = False
+        self.held[i] = True
+        self.release_z[i] = pos[2]
+        self.release_pos[i] = pos
+        self.last_action[i] = -1.0
+        self.prev_action[i] = -1.0
+
+    # --- one control step ------------------------------------------------------------------
+    def releasing(self, ids: np.ndarray, time: np.ndarray) -> np.ndarray:
+        """Of worlds ``ids``, those whose support is taken away after this step (``time``:
+        every world's time, s, (K,))."""
+        due = ~self.released[ids] & (time[ids] >= self.grasp_time_s - 1e-9)
+        return ids[due]
+
+    def step(
+        self,
+        ids: np.ndarray,
+        s: BatchState,
+        actions: np.ndarray,
+        setpoints: np.ndarray,
+        unstable: np.ndarray,
+        released_now: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Task step of worlds ``ids`` after their physics step.
+
+        Args:
+            ids: stepped worlds, int, (n,); ``s`` has a row for each of the K worlds.
+            s: the state of the worlds.
+            actions: the clipped actions of worlds ``ids``, float64, (n, 3).
+            setpoints: their servo set-points after the step, rad, (n, 3).
+            unstable: worlds of ``ids`` whose simulation diverged, bool, (n,).
+            released_now: worlds (of ``ids``) whose support was just taken away.
+
+        Returns:
+            ``obs`` (n, obs_dim) float32, ``reward`` (n,), ``terminated`` (n,), and the
+            ``info`` entries as (n, ...) arrays (``is_success``, ``reward_<term>``, ...).
+        """
+        w = self.weights
+        self.prev_action[ids], self.last_action[ids] = self.last_action[ids], actions
+        if released_now.size:
+            body = self._obj_body[self.active[released_now]]
+            self.released[released_now] = True
+            self.release_z[released_now] = s.xpos[released_now, body, 2]
+            self.release_pos[released_now] = s.xpos[released_now, body]
+        active = self.active[ids]
+        pos = s.xpos[ids, self._obj_body[active]]
+        released = self.released[ids]
+        n, force, other = self._contacts(ids, s)
+        moved = np.where(released, distance_m(pos, self.release_pos[ids]), 0.0)
+        # Touching nothing else and staying put: over the hold phase a free fall would drop
+        # metres, so the robot carries it (a momentary gap in the contact list is no loss).
+        held = released & ~other & (moved < HELD_MAX_DISPLACEMENT_M)
+        lost = released & (other | (moved >= HELD_MAX_DISPLACEMENT_M))
+        self.held[ids[released & ~held & ~unstable]] = False
+        change = self.last_action[ids] - self.prev_action[ids]
+        terms = {
+            "contact": w["contact"] * np.minimum(n, MAX_CONTACTS) / MAX_CONTACTS,
+            "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
+            "held": w["held"] * held.astype(float),
+            "control": -w["control"] * np.sum(change**2, axis=1),
+        }
+        success = released & self.held[ids] & ~unstable
+        terminated = lost & ~unstable
+        reward = np.zeros(len(ids))
+        for name in REWARD_TERMS:
+            terms[name] = np.where(unstable, 0.0, terms[name])
+            reward = reward + terms[name]
+        obs = self._obs(ids, s, setpoints, n, force, unstable)
+        info = self._info(ids, s, pos, n, force, moved, unstable)
+        info["is_success"] = success
+        info.update({f"reward_{k}": v for k, v in terms.items()})
+        return obs, reward, terminated, info
+
+    def observe(
+        self, ids: np.ndarray, s: BatchState, setpoints: np.ndarray
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Observation (n, obs_dim) float32 and ``info`` of worlds ``ids`` without a step (after
+        a reset): ``is_success`` False, no reward terms."""
+        active = self.active[ids]
+        pos = s.xpos[ids, self._obj_body[active]]
+        n, force, _ = self._contacts(ids, s)
+        moved = np.where(self.released[ids], distance_m(pos, self.release_pos[ids]), 0.0)
+        none = np.zeros(len(ids), dtype=bool)
+        info = self._info(ids, s, pos, n, force, moved, none)
+        info["is_success"] = none.copy()
+        return self._obs(ids, s, setpoints, n, force, none), info
+
+    def _info(
+        self,
+        ids: np.ndarray,
+        s: BatchState,
+        pos: np.ndarray,
+        n: np.ndarray,
+        force: np.ndarray,
+        moved: np.ndarray,
+        unstable: np.ndarray,
+    ) -> dict[str, Any]:
+        released = self.released[ids]
+        z = pos[:, 2]
+        return {
+            "is_success": None,  # set by the caller (keeps the key first)
+            "tip_pos": s.site_xpos[ids, self._tip],
+            "length": self._rest_length + _row_sums(s.qpos[ids][:, self._slide_qpos]),
+            "sim_unstable": unstable,
+            "time": s.time[ids],
+            "object": self._names[self.active[ids]],
+            "object_pos": pos,
+            "released": released,
+            "contacts": n,
+            "contact_force": force,
+            "object_drop": np.where(released, np.maximum(0.0, self.release_z[ids] - z), 0.0),
+            "object_displacement": moved,
+        }
+
+    def sensor_overflow(self, ids: np.ndarray, s: BatchState) -> bool:
+        """Whether a world of ``ids`` has more robot contacts than its sensor's force slots
+        (the contact lists must then be read instead)."""
+        if s.sensordata is None or self._sensor_robot is None:
+            return False
+        found = s.sensordata[ids, self._sensor_robot[self.active[ids]]]
+        return bool(np.any(found > CONTACT_SENSOR_SLOTS))
+
+    def _contacts(
+        self, ids: np.ndarray, s: BatchState
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per world of ``ids``: robot-object contacts (int), their total normal force (N) and
+        whether the object touches anything else."""
+        if s.sensordata is not None and self._sensor_robot is not None:
+            return self._sensor_contacts(ids, s)
+        k = len(s.time)
+        cw = s.contact_world
+        g = s.contact_geom
+        obj = self._obj_geom[self.active[cw]]
+        first = g[:, 0] == obj
+        touching = first | (g[:, 1] == obj)
+        partner = np.where(first, g[:, 1], g[:, 0])
+        robot = touching & self._robot_geoms[partner]
+        rw = cw[robot]
+        # bincount adds in contact order, one world or K.
+        n = np.bincount(rw, minlength=k)[ids]
+        force = np.bincount(rw, weights=np.abs(s.contact_normal_force[robot]), minlength=k)
+        force = force.astype(np.float64, copy=False)[ids]  # bincount of nothing gives int64
+        other = np.bincount(cw[touching & ~robot], minlength=k)[ids] > 0
+        return n, force, other
+
+    def _sensor_contacts(
+        self, ids: np.ndarray, s: BatchState
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`_contacts` from the contact sensors (same values: the slots hold the robot
+        contacts in contact order, and their normal forces are added in that order)."""
+        sd = s.sensordata
+        assert sd is not None and self._sensor_robot is not None and self._sensor_any is not None
+        active = self.active[ids]
+        adr = self._sensor_robot[active]
+        rows = sd[ids]
+        m = np.arange(len(ids))
+        n = rows[m, adr].astype(np.int64)
+        force = np.zeros(len(ids))
+        for j in range(min(int(n.max(initial=0)), CONTACT_SENSOR_SLOTS)):
+            # slot j: found, then the force in the contact frame (normal first)
+            force = force + np.where(j < n, np.abs(rows[m, adr + 4 * j + 1]), 0.0)
+        other = rows[m, self._sensor_any[active]].astype(np.int64) > n
+        return n, force, other
+
+    def _obs(
+        self,
+        ids: np.ndarray,
+        s: BatchState,
+        setpoints: np.ndarray,
+        n: np.ndarray,
+        f: np.ndarray,
+        unstable: np.ndarray,
+    ) -> np.ndarray:
+        raw = self._raw_obs(ids, s, setpoints, n, f)
+        if unstable.any():
+            raw[unstable] = np.nan_to_num(raw[unstable])
+        return np.minimum(np.maximum(raw, self._low), self._high).astype(np.float32)
+
+    def _raw_obs(
+        self, ids: np.ndarray, s: BatchState, setpoints: np.ndarray, n: np.ndarray, f: np.ndarray
+    ) -> np.ndarray:
+        m = len(ids)
+        active = self.active[ids]
+        one_hot = np.zeros((m, len(OBJECTS)))
+        one_hot[np.arange(m), active] = 1.0
+        frac = np.minimum(s.time[ids] / self.episode_s, 1.0)
+        released = self.released[ids].astype(float)
+        if self.observation_mode == "object":
+            cols = [self.start_pos[ids], self.half_extents[ids], one_hot, released, frac]
+            return np.concatenate([c.reshape(m, -1) for c in cols], axis=1)
+        v = s.qvel[ids]
+        body = self._obj_body[active]
+        qv = self._obj_qvel[active][:, None] + np.arange(3)
+        cols = [
+            self._robot_obs(s, ids, setpoints),
+            s.xpos[ids, body],
+            s.xquat[ids, body],
+            np.take_along_axis(v, qv, axis=1),
+            self.half_extents[ids],
+            one_hot,
+            np.minimum(n, MAX_CONTACTS) / MAX_CONTACTS,
+            f,
+            released,
+            frac,
+        ]
+        return np.concatenate([c.reshape(m, -1) for c in cols], axis=1)

@@ -161,7 +161,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``evaluate`` (``set_defaults(func=...)``, the function returns the exit code)."""
-    p = subparsers.add_parser("evaluate", help="evaluate a saved policy (success rate, 95% CI)")
+    p = subparsers.add_parser("evaluate", help="evaluate a saved policy (success rate, 95%% CI)")
     what = (
         "a .zip saved by training, a .npz policy file, or 'shipped' (the policy shipped for --env)"
     )

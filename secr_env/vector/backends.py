@@ -30,7 +30,7 @@ import mujoco
 import numpy as np
 
 from secr_env.sim.simulation import Simulation
-from secr_env.vector.state import DENSE, BatchState
+from secr_env.sim.state import DENSE, BatchState
 
 _INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 

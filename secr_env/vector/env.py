@@ -27,10 +27,9 @@ from secr_env._checks import check_int
 from secr_env.envs.base import RollingDiskEnv
 from secr_env.envs.grasp import GraspEnv
 from secr_env.sim.simulation import Simulation, rate_limited_setpoints, servo_targets
-from secr_env.tasks.grasp import add_contact_sensors, release_support
+from secr_env.sim.state import BatchState
+from secr_env.tasks.grasp import GraspTask, add_contact_sensors, release_support
 from secr_env.vector.backends import BACKENDS, PhysicsBackend, make_backend
-from secr_env.vector.grasp import BatchedGraspTask
-from secr_env.vector.state import BatchState
 
 #: Values of ``task_code``: the single env's own task code on each world, or the vectorised
 #: task (the grasp task only).
@@ -60,7 +59,8 @@ class BatchedVectorEnv(SyncVectorEnv):
         task_code: ``"per_world"`` (default): each world's step (observation, reward,
             termination, ``info``) is the single environment's own code, for every task.
             ``"batched"``: the grasp task vectorised over the worlds
-            (:class:`~secr_env.vector.grasp.BatchedGraspTask`), with the same results; resets
+            (:class:`~secr_env.tasks.grasp.GraspTask`, the single env's own array code run
+            on K worlds at once), with the same results; resets
             stay the single env's code. The state then stays in the backend between steps
             and only arrays for all worlds reach the task, and ``worlds[i].data`` holds world
             ``i``'s reset state, not its current one. On ``cpu`` the grasp scene gets two
@@ -136,14 +136,28 @@ class BatchedVectorEnv(SyncVectorEnv):
                 )
             self.worlds.append(u)
         self.task_code = task_code
-        self._task: BatchedGraspTask | None = None
+        self._task: GraspTask | None = None
+        self._max_episode_steps: int | None = None
+        self._elapsed = np.zeros(self.num_envs, dtype=int)
         if task_code == "batched":
             # The entry point was checked above; an entry point that is a factory function
             # is known only now.
             if not isinstance(self.worlds[0], GraspEnv):
                 super().close()
                 raise _no_batched_task(env_id)
-            self._task = BatchedGraspTask(self.worlds, _time_limit(self.envs[0]))
+            w0 = self.worlds[0]
+            t0 = w0.task  # type: ignore[attr-defined]
+            self._task = GraspTask(
+                w0.model,
+                w0.idx,
+                self.num_envs,
+                w0.sim.servo_range_rad,
+                t0.weights,
+                w0.grasp_time_s,  # type: ignore[attr-defined]
+                w0.hold_time_s,  # type: ignore[attr-defined]
+                t0.observation_mode,
+            )
+            self._max_episode_steps = _time_limit(self.envs[0])
         self.sims: list[Simulation] = [w.sim for w in self.worlds]
         self.backend_name = backend
         try:
@@ -293,7 +307,8 @@ class BatchedVectorEnv(SyncVectorEnv):
         self._setpoints[i] = self.sims[i].setpoint_rad
         self._ctrl[i] = self.sims[i].data.ctrl
         if self._task is not None:
-            self._task.load_world(i, self.worlds[i])  # type: ignore[arg-type]
+            self._task.copy_world(i, self.worlds[i].task)  # type: ignore[attr-defined]
+            self._elapsed[i] = 0
 
     # --- task_code="batched" --------------------------------------------------------------
     def _physics_for_task(
@@ -355,7 +370,12 @@ class BatchedVectorEnv(SyncVectorEnv):
                 release_support(self.sims[i].data, self.worlds[i].objects)  # type: ignore[attr-defined]
             if release.size:
                 self.backend.upload(release, ("eq_active", "mocap_pos"))
-            o, r, te, tr, step_info = task.step(ids, state, a, setpoints, unstable, release)
+            o, r, te, step_info = task.step(ids, state, a, setpoints, unstable, release)
+            # gymnasium's TimeLimit, which wraps each single env
+            self._elapsed[ids] += 1
+            tr = unstable.copy()
+            if self._max_episode_steps is not None:
+                tr |= self._elapsed[ids] >= self._max_episode_steps
             obs[ids], rewards[ids], terminated[ids], truncated[ids] = o, r, te, tr
             for key, value in step_info.items():
                 value = np.asarray(value)

@@ -1,10 +1,11 @@
-"""The physics state of K worlds after a control step, as host arrays for batched task code.
+"""The physics state of K worlds after a control step, as host arrays for the task code.
 
 :class:`BatchState` holds what the tasks read from ``MjData`` (positions, velocities, frames,
 tendon lengths, actuator forces, contacts), stacked over worlds in C MuJoCo's layout and in
 float64. The ``cpu`` backend fills it from each world's ``MjData``
 (:meth:`BatchState.from_datas`); the ``warp`` backend from its device arrays, one host copy per
-field for all worlds (:meth:`~secr_env.vector.backends.WarpBackend.batch_state`).
+field for all worlds (:meth:`~secr_env.vector.backends.WarpBackend.batch_state`); a single
+environment is the case K = 1 (:meth:`BatchState.from_data`), so one task code serves both.
 """
 
 from __future__ import annotations
@@ -84,6 +85,24 @@ class BatchState:
             contact_geom=np.concatenate(geoms) if geoms else np.zeros((0, 2), dtype=int),
             contact_normal_force=np.concatenate(forces) if forces else np.zeros(0),
             sensordata=np.stack([d.sensordata for d in datas]),
+        )
+
+    @classmethod
+    def from_data(cls, data: mujoco.MjData) -> BatchState:
+        """One world (K = 1) from its ``MjData``: contacts from the contact list, no sensors."""
+        c = data.contact
+        n = data.ncon
+        if n:
+            adr = c.efc_address
+            geom = np.stack([c.geom1, c.geom2], axis=1)
+            force = np.where(adr >= 0, data.efc_force[np.maximum(adr, 0)], 0.0)
+        else:
+            geom, force = np.zeros((0, 2), dtype=int), np.zeros(0)
+        return cls(
+            **{name: np.asarray(getattr(data, name))[None] for name in DENSE},
+            contact_world=np.zeros(n, dtype=int),
+            contact_geom=geom,
+            contact_normal_force=force,
         )
 
     def set_world(self, i: int, data: mujoco.MjData) -> None:
