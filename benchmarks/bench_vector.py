@@ -1,7 +1,7 @@
 """Environment steps per second against the number of worlds K, per vectorisation.
 
     PYTHONPATH=. python benchmarks/bench_vector.py [--env SECR-Grasp-v0] [--ks 1,2,4,8]
-        [--modes single,sync,async,subproc,cpu,warp,cpu-batched,warp-batched]
+        [--modes single,sync,async,subproc,cpu,warp]
         [--steps 150] [--rounds 3]
         [--warp-device cuda:0] [--env-kwargs JSON] [--json FILE]
 
@@ -9,9 +9,8 @@ Modes: ``single`` one process, one env (the baseline, K ignored); ``sync`` gymna
 SyncVectorEnv; ``async`` gymnasium AsyncVectorEnv (one process per env); ``subproc``
 stable-baselines3 SubprocVecEnv (forkserver); ``cpu`` BatchedVectorEnv on mujoco.batch with all
 cores; ``warp`` BatchedVectorEnv on MuJoCo Warp (``--warp-device``, default ``cuda:0`` when Warp
-sees a GPU, else skipped unless ``--warp-device cpu``). ``cpu-batched`` and ``warp-batched`` are
-those backends with ``task_code="batched"`` (the grasp task vectorised over worlds; grasp ids
-only).
+sees a GPU, else skipped unless ``--warp-device cpu``). Both batched backends run the task's
+array code over all worlds at once.
 
 Each measurement steps ``--steps`` vector steps of uniform random actions (autoresets included)
 after a warm-up, takes the best of ``--rounds`` rounds, and reports ``K * steps / seconds``. The
@@ -20,11 +19,11 @@ load average is printed with the results: on a shared machine read them relative
 On a GPU machine (``pip install -e ".[warp]"``, CUDA driver present)::
 
     PYTHONPATH=. python benchmarks/bench_vector.py --env SECR-Grasp-v0 \\
-        --env-kwargs '{"multiccd": false}' --modes single,cpu-batched,warp-batched \\
+        --env-kwargs '{"multiccd": false}' --modes single,cpu,warp \\
         --ks 64,256,1024,4096 --warp-device cuda:0 --host-accounting 1024
 
 ``--host-accounting K`` splits the CPU time of a batched step of K worlds into the physics call
-(``mujoco.batch`` or the Warp kernels) and the host's rest, per task code.
+(``mujoco.batch`` or the Warp kernels) and the host's rest, per backend.
 ``--physics-scaling K`` times ``mujoco.batch`` alone for K worlds on one thread and on all
 cores (the ceiling of any env step that runs the physics through it).
 """
@@ -65,13 +64,9 @@ def _make(mode: str, env_id: str, k: int, kwargs: dict[str, Any], warp_device: s
         return SubprocVecEnv(
             [lambda: gym.make(qualified, **kwargs) for _ in range(k)], start_method="forkserver"
         )
-    backend, _, task = mode.partition("-")
-    if backend in ("cpu", "warp") and task in ("", "batched"):
-        options = {"device": warp_device} if backend == "warp" else None
-        task_code = "batched" if task else "per_world"
-        return BatchedVectorEnv(
-            env_id, k, backend=backend, backend_options=options, task_code=task_code, **kwargs
-        )
+    if mode in ("cpu", "warp"):
+        options = {"device": warp_device} if mode == "warp" else None
+        return BatchedVectorEnv(env_id, k, backend=mode, backend_options=options, **kwargs)
     raise ValueError(f"invalid mode={mode!r}")
 
 
@@ -176,10 +171,10 @@ def physics_scaling(
 ) -> dict[str, float]:
     """How ``mujoco.batch`` alone scales from one thread to all cores.
 
-    ``rounds`` alternating pairs of batched envs (``task_code="batched"`` where the task has it)
-    of ``k`` worlds, on 1 and on ``os.cpu_count()`` threads, step the same ``steps`` random
-    actions; the wall time inside the backend's step gives world steps per second. Returns the
-    best rate of each and their ratio. Wall time, not CPU time: the physics runs on the
+    ``rounds`` alternating pairs of batched envs of ``k`` worlds, on 1 and on
+    ``os.cpu_count()`` threads, step the same ``steps`` random actions; the wall time inside
+    the backend's step gives world steps per second. Returns the best rate of each and their
+    ratio. Wall time, not CPU time: the physics runs on the
     pool's threads.
     """
     import secr_env  # noqa: F401
@@ -192,12 +187,7 @@ def physics_scaling(
     for _ in range(rounds):
         for key, n in threads.items():
             options = {"nthread": n}
-            try:
-                vec = BatchedVectorEnv(
-                    env_id, k, backend_options=options, task_code="batched", **kwargs
-                )
-            except NotImplementedError:  # not a grasp id
-                vec = BatchedVectorEnv(env_id, k, backend_options=options, **kwargs)
+            vec = BatchedVectorEnv(env_id, k, backend_options=options, **kwargs)
             vec.reset(seed=0)
             phys, _ = _physics_and_rest(vec, acts, "step", clock=time.perf_counter)
             best[key] = max(best[key], 1.0 / phys)
@@ -215,7 +205,6 @@ def host_accounting(
     steps: int,
     kwargs: dict[str, Any],
     backend: str,
-    task_code: str,
     warp_device: str | None = None,
 ) -> dict[str, float]:
     """CPU seconds per world step of a batched env, split into physics and the host's rest.
@@ -233,9 +222,7 @@ def host_accounting(
     rng = np.random.default_rng(0)
     acts = rng.uniform(-1, 1, (steps, k, 3)).astype(np.float32)
     options: dict[str, Any] = {"nthread": 1} if backend == "cpu" else {"device": warp_device}
-    vec = BatchedVectorEnv(
-        env_id, k, backend=backend, backend_options=options, task_code=task_code, **kwargs
-    )
+    vec = BatchedVectorEnv(env_id, k, backend=backend, backend_options=options, **kwargs)
     vec.reset(seed=0)
     for a in acts[:3]:  # warm-up: Warp kernel loading, first uploads
         vec.step(a)
@@ -254,7 +241,7 @@ def main(argv: list[str] | None = None) -> int:
         type=int,
         default=0,
         metavar="K",
-        help="also split a batched step's CPU time for K worlds per backend and task code",
+        help="also split a batched step's CPU time for K worlds per backend",
     )
     p.add_argument("--steps", type=int, default=150, help="vector steps per round")
     p.add_argument("--rounds", type=int, default=3)
@@ -340,21 +327,18 @@ def main(argv: list[str] | None = None) -> int:
         acc_rows: dict[str, dict[str, float]] = {}
         backends = ["cpu"] + (["warp"] if warp_device is not None else [])
         for backend in backends:
-            for task_code in ("per_world", "batched"):
-                try:
-                    row = host_accounting(
-                        args.env, k, args.steps, kwargs, backend, task_code, warp_device
-                    )
-                except NotImplementedError as exc:
-                    print(f"  host accounting {backend}/{task_code}: {exc}")
-                    continue
-                acc_rows[f"{backend}/{task_code}"] = row
-                print(
-                    f"CPU time per world step, K={k}, {backend}/{task_code}: physics "
-                    f"{row['physics_cpu_s_per_step'] * 1e6:.1f} us, host rest "
-                    f"{row['rest_cpu_s_per_step'] * 1e6:.1f} us",
-                    flush=True,
-                )
+            try:
+                row = host_accounting(args.env, k, args.steps, kwargs, backend, warp_device)
+            except NotImplementedError as exc:
+                print(f"  host accounting {backend}: {exc}")
+                continue
+            acc_rows[backend] = row
+            print(
+                f"CPU time per world step, K={k}, {backend}: physics "
+                f"{row['physics_cpu_s_per_step'] * 1e6:.1f} us, host rest "
+                f"{row['rest_cpu_s_per_step'] * 1e6:.1f} us",
+                flush=True,
+            )
         results["host_accounting"] = {"k": k, **acc_rows}
     if args.physics_scaling:
         k = args.physics_scaling

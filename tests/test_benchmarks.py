@@ -131,23 +131,22 @@ def test_warp_agreement_benchmark_writes_its_table(tmp_path: Path) -> None:
 
 def test_vector_benchmark_writes_rates_and_accountings(tmp_path: Path) -> None:
     """bench_vector.py, tiny: every requested mode reports a positive finite rate and both
-    CPU-time splits are positive, for the per-world and the batched task code."""
+    CPU-time splits are positive."""
     import bench_vector
 
     out = tmp_path / "vector.json"
-    argv = ["--env", "SECR-Grasp-v0", "--modes", "single,sync,cpu,cpu-batched", "--ks", "2"]
+    argv = ["--env", "SECR-Grasp-v0", "--modes", "single,sync,cpu", "--ks", "2"]
     argv += ["--steps", "4", "--rounds", "1", "--cpu-accounting", "2", "--host-accounting", "2"]
     argv += ["--physics-scaling", "2"]
     assert bench_vector.main([*argv, "--json", str(out)]) == 0
     res = json.loads(out.read_text(encoding="utf-8"))
     rates = res["steps_per_s"]
-    assert set(rates) == {"single", "sync", "cpu", "cpu-batched"}
+    assert set(rates) == {"single", "sync", "cpu"}
     for mode, row in rates.items():
         v = row["1" if mode == "single" else "2"]
         assert isinstance(v, float) and math.isfinite(v) and v > 0, (mode, row)
-    for key in ("cpu/per_world", "cpu/batched"):
-        split = res["host_accounting"][key]
-        assert split["physics_cpu_s_per_step"] > 0 and split["rest_cpu_s_per_step"] > 0, key
+    split = res["host_accounting"]["cpu"]
+    assert split["physics_cpu_s_per_step"] > 0 and split["rest_cpu_s_per_step"] > 0
     assert res["cpu_accounting"]["estimated_speedup_2_cores"] > 0
     scaling = res["physics_scaling"]
     assert scaling["one_thread_world_steps_per_s"] > 0 and scaling["scaling"] > 0

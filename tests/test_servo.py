@@ -108,8 +108,9 @@ def _vector_step_response(backend: str, **options) -> tuple[np.ndarray, np.ndarr
     t, y = [], []
     for _ in range(20):
         envs.step(a)
-        t.append(w.data.time)
-        y.append([envs.worlds[i].idx.servo_angles(envs.worlds[i].data)[0] for i in range(2)])
+        worlds = [envs.sync_world(i) for i in range(2)]  # the state lives in the backend
+        t.append(worlds[0].data.time)
+        y.append([u.idx.servo_angles(u.data)[0] for u in worlds])
     envs.close()
     return np.array(t), np.array(y) / STEP_RAD
 

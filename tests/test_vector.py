@@ -42,15 +42,6 @@ def _assert_same_step(got, ref, t: int) -> None:
         assert np.array_equal(np.asarray(got[4][key]), np.asarray(ref[4][key])), (t, key)
 
 
-def _grasp_actions(envs: BatchedVectorEnv, rng: np.random.Generator) -> np.ndarray:
-    """The scripted grasp of each world's object, plus noise on every servo."""
-    acts = []
-    for w in envs.worlds:
-        base = GraspPolicy.for_object(w.active, "secr").act(w.data.time)
-        acts.append(base + rng.normal(0.0, 0.02, 3))
-    return np.asarray(acts, dtype=np.float32)
-
-
 def test_add_info_equals_gymnasiums():
     """The faster info batching gives gymnasium's result: keys and their order, dtypes, masks,
     nested dicts, final_obs, worlds missing a key."""
@@ -91,12 +82,14 @@ def test_cpu_grasp_episode_with_contacts_is_bit_identical():
     assert len(set(got_reset[1]["object"])) > 1  # the worlds really run different models
     rng = np.random.default_rng(0)
     max_contacts, successes, terminations, autoresets = 0, 0, 0, 0
+    info = ref_reset[1]
     for t in range(steps):
-        a = _grasp_actions(vec, rng)
+        a = _scripted_from_info(info, rng, "secr")
         if t >= 170:
             a[0] = -1.0  # servos to rest: the object falls, the episode terminates
         got, exp = vec.step(a), ref.step(a)
         _assert_same_step(got, exp, t)
+        info = exp[4]
         max_contacts = max(max_contacts, int(got[4]["contacts"].max()))
         successes += int(np.sum(got[4]["is_success"]))
         terminations += int(np.sum(got[2]))
@@ -176,12 +169,12 @@ BATCHED_CASES = [
 
 
 @pytest.mark.parametrize(("env_id", "kwargs", "steps"), BATCHED_CASES)
-def test_cpu_batched_task_code_is_bit_identical(env_id, kwargs, steps):
-    """task_code="batched" (the grasp task vectorised over worlds) against K separate single
+def test_cpu_batched_grasp_task_is_bit_identical(env_id, kwargs, steps):
+    """The grasp task's array code on K worlds of the batch against K separate single
     envs: observations, rewards, terminated, truncated and every info entry bit for bit."""
     k = 3
     variant = "ccecr" if env_id.startswith("CCECR") else "secr"
-    vec = BatchedVectorEnv(env_id, k, backend="cpu", task_code="batched", **kwargs)
+    vec = BatchedVectorEnv(env_id, k, backend="cpu", **kwargs)
     ref = _sync(env_id, k, **kwargs)
     got_reset, (obs_ref, info) = vec.reset(seed=3), ref.reset(seed=3)
     assert np.array_equal(got_reset[0], obs_ref)
@@ -204,7 +197,7 @@ def test_cpu_batched_task_code_is_bit_identical(env_id, kwargs, steps):
     ref.close()
 
 
-def test_cpu_batched_task_code_sensor_overflow_reads_the_contact_lists(monkeypatch):
+def test_cpu_sensor_overflow_reads_the_contact_lists(monkeypatch):
     """With 2 contact-sensor slots a wrap has more robot contacts than slots: those steps read
     the contact lists instead, and the results stay bit-identical to the single envs."""
     import secr_env.tasks.grasp as task_grasp
@@ -212,7 +205,7 @@ def test_cpu_batched_task_code_sensor_overflow_reads_the_contact_lists(monkeypat
     monkeypatch.setattr(task_grasp, "CONTACT_SENSOR_SLOTS", 2)
     k = 2
     kwargs = {"grasp_time_s": 1.5, "hold_time_s": 1.0, "max_episode_steps": 120}
-    vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu", task_code="batched", **kwargs)
+    vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu", **kwargs)
     ref = _sync("SECR-Grasp-v0", k, **kwargs)
     vec.reset(seed=5)
     _, info = ref.reset(seed=5)
@@ -230,11 +223,11 @@ def test_cpu_batched_task_code_sensor_overflow_reads_the_contact_lists(monkeypat
     ref.close()
 
 
-def test_cpu_batched_task_code_divergence_is_the_single_envs():
+def test_cpu_batched_grasp_divergence_is_the_single_envs():
     """A world that blows up: the serial fallback, then the vectorised task reports it as the
     single env does (sim_unstable, truncated, reward 0), then the autoreset."""
     k = 2
-    vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu", task_code="batched")
+    vec = BatchedVectorEnv("SECR-Grasp-v0", k, backend="cpu")
     ref = _sync("SECR-Grasp-v0", k)
     vec.reset(seed=0)
     ref.reset(seed=0)
@@ -251,12 +244,8 @@ def test_cpu_batched_task_code_divergence_is_the_single_envs():
     ref.close()
 
 
-def test_batched_task_code_bad_input():
-    with pytest.raises(ValueError, match="task_code"):
-        BatchedVectorEnv("SECR-Grasp-v0", 2, task_code="fast")
-    with pytest.raises(NotImplementedError, match="grasp task only"):
-        BatchedVectorEnv("SECR-Bend-v0", 2, task_code="batched")
-    vec = BatchedVectorEnv("SECR-Grasp-v0", 2, task_code="batched")
+def test_batched_bad_actions_raise():
+    vec = BatchedVectorEnv("SECR-Grasp-v0", 2)
     vec.reset(seed=0)
     with pytest.raises(ValueError, match="NaN"):
         vec.step(np.array([[0.0, 0.0, np.inf], [0.0, 0.0, 0.0]]))
@@ -354,7 +343,7 @@ def test_train_cli_runs_with_vec_backend_cpu(tmp_path):
     assert json.loads((run / "config.json").read_text())["args"]["vec_backend"] == "cpu"
 
 
-def test_train_cli_runs_with_batched_task_code(tmp_path, capsys):
+def test_train_cli_runs_every_task_batched(tmp_path):
     pytest.importorskip("stable_baselines3")
     pytest.importorskip("yaml")
     from secr_env.training.cli import main
@@ -363,12 +352,9 @@ def test_train_cli_runs_with_batched_task_code(tmp_path, capsys):
     common = ["--algo", "ppo", "--timesteps", "128", "--n-envs", "2", "--vec-backend", "cpu"]
     common += ["--hyperparams", str(hp), "--log-dir", str(tmp_path), "--no-progress"]
     common += ["--env-kwargs", '{"max_episode_steps": 20}', "--seed", "1"]
-    argv = ["--env", "SECR-Grasp-v0", "--vec-task-code", "batched", *common]
-    assert main(argv) == 0
-    assert (tmp_path / "SECR-Grasp-v0_ppo_s1" / "final_model.zip").exists()
-    # a task without vectorised code: a clear error, not a traceback
-    assert main(["--env", "SECR-Bend-v0", "--vec-task-code", "batched", *common]) == 2
-    assert "grasp task only" in capsys.readouterr().err
+    for env_id in ("SECR-Grasp-v0", "SECR-Bend-v0"):  # every task runs batched
+        assert main(["--env", env_id, *common]) == 0
+        assert (tmp_path / f"{env_id}_ppo_s1" / "final_model.zip").exists()
 
 
 # --- MuJoCo Warp ------------------------------------------------------------------------------
@@ -401,9 +387,13 @@ def test_warp_cpu_device_gives_each_world_its_own_object():
     assert list(info["object"]) == list(info_ref["object"])
     assert len(set(info["object"])) == 4, info["object"]
     for t in range(3):
-        a = [GraspPolicy.for_object(w.active, "secr").act(w.data.time) for w in vec.worlds]
+        a = [
+            GraspPolicy.for_object(obj, "secr").act(time)
+            for obj, time in zip(info_ref["object"], info_ref["time"], strict=True)
+        ]
         a = np.stack(a).astype(np.float32)
         got, exp = vec.step(a), ref.step(a)
+        info_ref = exp[4]
         np.testing.assert_allclose(got[0], exp[0], rtol=1e-4, atol=5e-3, err_msg=f"step {t}")
         np.testing.assert_allclose(got[4]["object_pos"], exp[4]["object_pos"], rtol=0, atol=1e-5)
         np.testing.assert_allclose(got[4]["tip_pos"], exp[4]["tip_pos"], rtol=0, atol=1e-5)
@@ -532,46 +522,7 @@ def test_measure_agreement_cpu_backend_is_exact():
 
 
 @warp_only
-@pytest.mark.slow
-def test_warp_batched_task_code_equals_per_world():
-    """Warp's CPU device, 2 worlds: the device-resident state and vectorised grasp task give
-    bit for bit what the per-world path (state copied to and from each world's MjData around
-    every step, the single env's task code) gives on the same kernels. Full bend from reset:
-    contacts from step ~11, release at step 25, the object lost, the autoreset, 32 steps."""
-    k = 2
-    kw = {"grasp_time_s": 0.5, "hold_time_s": 0.3, "max_episode_steps": 40, "multiccd": False}
-
-    def make(task_code: str) -> BatchedVectorEnv:
-        return BatchedVectorEnv(
-            "SECR-Grasp-v0",
-            k,
-            backend="warp",
-            backend_options={"device": "cpu"},
-            task_code=task_code,
-            **kw,
-        )
-
-    vec, ref = make("batched"), make("per_world")
-    assert vec.backend.resident and not ref.backend.resident
-    got_reset, exp_reset = vec.reset(seed=5), ref.reset(seed=5)
-    assert np.array_equal(got_reset[0], exp_reset[0])
-    rng = np.random.default_rng(0)
-    contacts = released = autoresets = 0
-    for t in range(32):
-        a = np.array([1.0, -1.0, -1.0]) + rng.normal(0.0, 0.02, (k, 3))
-        got, exp = vec.step(a.astype(np.float32)), ref.step(a.astype(np.float32))
-        _assert_same_step(got, exp, t)
-        contacts = max(contacts, int(exp[4]["contacts"].max()))
-        released += int(exp[4]["released"].sum())
-        autoresets += int(np.sum(exp[4]["time"] == 0.0))
-    assert contacts >= 3 and released >= 1 and autoresets >= 1, (contacts, released, autoresets)
-    assert vec.serial_fallbacks == 0 and ref.serial_fallbacks == 0
-    vec.close()
-    ref.close()
-
-
-@warp_only
-def test_warp_batched_task_code_non_finite_world_is_truncated():
+def test_warp_non_finite_world_is_truncated():
     """A NaN in one world's device state: that world ends its episode as a diverged single
     env does (truncated, sim_unstable, reward 0, finite observation); the other steps on."""
     k = 2
@@ -580,7 +531,6 @@ def test_warp_batched_task_code_non_finite_world_is_truncated():
         k,
         backend="warp",
         backend_options={"device": "cpu"},
-        task_code="batched",
         multiccd=False,
     )
     vec.reset(seed=0)

@@ -86,11 +86,11 @@ class AgreementReport:
         return out
 
 
-def _copy_episode_state(src: gym.Env, dst: gym.Env) -> None:
-    """Make ``dst`` continue ``src``'s episode: physics, set-points, task and step counter."""
-    # The pickling hooks carry the whole episode state; the step counter lives in TimeLimit.
-    dst.unwrapped._restore_state(src.unwrapped.__getstate__())
-    dst.set_wrapper_attr("_elapsed_steps", src.get_wrapper_attr("_elapsed_steps"))
+def _copy_episode_state(src: gym.Env, vec: BatchedVectorEnv, i: int) -> None:
+    """Make world ``i`` of ``vec`` continue ``src``'s episode: physics, set-points, task and
+    step counter (which lives in ``src``'s TimeLimit)."""
+    state = src.unwrapped.get_episode_state()
+    vec.set_world_state(i, state | {"elapsed_steps": src.get_wrapper_attr("_elapsed_steps")})
 
 
 def measure_agreement(
@@ -154,9 +154,8 @@ def measure_agreement(
                 for r, a in zip(refs, acts, strict=True):
                     r.step(a)
                 continue
-            for r, w in zip(refs, vec.envs, strict=True):
-                _copy_episode_state(r, w)
-            vec.backend.models_changed(range(num_envs))
+            for i, r in enumerate(refs):
+                _copy_episode_state(r, vec, i)
             obs_b, rew_b, term_b, trunc_b, info_b = vec.step(acts)
             for i, (r, a) in enumerate(zip(refs, acts, strict=True)):
                 obs, rew, term, trunc, info = r.step(a)
@@ -166,7 +165,7 @@ def measure_agreement(
                         i,
                         int(info["contacts"]),
                         int(info_b["contacts"][i]),
-                        float(np.abs(r.unwrapped.data.qpos - vec.worlds[i].data.qpos).max()),
+                        float(np.abs(r.unwrapped.data.qpos - vec.sync_world(i).data.qpos).max()),
                         float(np.abs(info["tip_pos"] - info_b["tip_pos"][i]).max()),
                         float(np.abs(info["object_pos"] - info_b["object_pos"][i]).max()),
                         abs(float(rew) - float(rew_b[i])),

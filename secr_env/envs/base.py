@@ -1,7 +1,9 @@
 """Common gymnasium environment for the rolling-disk robots.
 
 Control: 3 servo commands at ``1 / (timestep * frame_skip)`` Hz (default 2 ms x 10 = 50 Hz).
-Subclasses add the task: target sampling, task observations, reward terms and success.
+Subclasses name their task (:mod:`secr_env.tasks`): its array code, run here for one world,
+samples the task at reset and computes the observation, reward terms, termination, success
+and ``info`` after each step. The batched vector env runs the same task code for K worlds.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ from secr_env._checks import check_real
 from secr_env.model.params import RobotParams, preset
 from secr_env.sim.simulation import SceneHook, Simulation, frame_skip_for
 from secr_env.sim.state import BatchState
-from secr_env.tasks.observation import ObservationLayout, RobotObservation, robot_layout
+from secr_env.tasks.base import Task
+from secr_env.tasks.observation import ObservationLayout, RobotObservation
 
 _WORLD0 = np.zeros(1, dtype=int)  # the rows of a single environment in the task array code
 
@@ -107,27 +110,23 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self._robot_observation = RobotObservation(
             self.idx, self.model.nq, self.model.nv, self.sim.servo_range_rad
         )
+        #: The task's array code, run here for one world (K = 1); the batched vector env runs
+        #: the same class for K worlds.
+        self.task: Task = self._make_task()
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
         #: Which index of the observation holds which quantity.
-        self.observation_layout: ObservationLayout = self._robot_layout() + self._task_layout()
+        self.observation_layout: ObservationLayout = self.task.layout
         self.observation_space = spaces.Box(
             self.observation_layout.low.astype(np.float32),
             self.observation_layout.high.astype(np.float32),
             dtype=np.float32,
         )
-        self._last_action = np.full(3, -1.0)
-        self._prev_action = np.full(3, -1.0)
-        self._length_cache: tuple[float, float] = (-1.0, 0.0)
+
+    def _make_task(self) -> Task:
+        """The environment's task for one world (subclasses)."""
+        raise NotImplementedError
 
     # --- observation ---------------------------------------------------------------------
-    def _robot_layout(self) -> ObservationLayout:
-        """The robot part of the observation (override to drop it)."""
-        return robot_layout(self.params, self.idx)
-
-    def _task_layout(self) -> ObservationLayout:
-        """The task part of the observation, after the robot's (override)."""
-        return ObservationLayout(())
-
     def _state(self) -> BatchState:
         """This world's physics state as the task code reads it (K = 1)."""
         return BatchState.from_data(self.data)
@@ -136,48 +135,23 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         """The robot's observation (:func:`~secr_env.tasks.observation.robot_layout`)."""
         return self._robot_observation(self._state(), _WORLD0, self.sim.setpoint_rad[None])[0]
 
-    def _get_obs(self) -> np.ndarray:
-        obs = np.concatenate([self._robot_obs(), self._task_obs()])
-        return self._bounded(obs)
-
-    def _bounded(self, obs: np.ndarray) -> np.ndarray:
-        # np.minimum/np.maximum: np.clip's Python wrapper costs more than the arithmetic here.
-        space = self.observation_space
-        return np.minimum(np.maximum(obs, space.low), space.high).astype(np.float32)
-
-    # --- task hooks (override) -----------------------------------------------------------
-    def _task_obs(self) -> np.ndarray:
-        return np.zeros(0)
-
-    def _task_reset(self) -> None:
-        """Sample the task (target, object) from ``self.np_random``."""
-
-    def _task_step(self) -> tuple[dict[str, float], bool, bool]:
-        """Reward terms, success, terminated after a physics step."""
-        return {}, False, False
-
-    def _task_info(self) -> dict[str, Any]:
-        return {}
-
     # --- gymnasium API -------------------------------------------------------------------
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         self.sim.reset()
-        self._length_cache = (-1.0, 0.0)
-        self._last_action = np.full(3, -1.0)
-        self._prev_action = np.full(3, -1.0)
-        self._task_reset()
+        self.task.reset_world(0, self.model, self.data, self.np_random)
         mujoco.mj_forward(self.model, self.data)
-        return self._reset_result()
+        obs, info = self.task.observe(_WORLD0, self._state(), self.sim.setpoint_rad[None])
+        return obs[0], _row(info)
 
-    def _reset_result(self) -> tuple[np.ndarray, dict[str, Any]]:
-        """Observation and ``info`` after a reset (override with the task's array code)."""
-        return self._get_obs(), self._info({}, False)
+    def check_action(self, action: np.ndarray) -> np.ndarray:
+        """``action`` as float64, clipped to [-1, 1].
 
-    def _checked_action(self, action: np.ndarray) -> np.ndarray:
-        """``action`` as float64, clipped to [-1, 1]; ``ValueError`` on a bad shape or NaN/inf."""
+        Raises:
+            ValueError: a shape other than (3,), or NaN/inf.
+        """
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (3,):
             raise ValueError(
@@ -192,48 +166,23 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         return np.minimum(np.maximum(a, -1.0), 1.0)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        a = self._checked_action(action)
+        a = self.check_action(action)
         self.sim.step(self.sim.action_to_angle(a))
-        self._prev_action, self._last_action = self._last_action, a
-        return self._step_result(a)
-
-    def _step_result(
-        self, action: np.ndarray
-    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """``(obs, reward, terminated, truncated, info)`` after the physics step of the clipped
-        ``action`` (override with the task's array code)."""
-        if self.sim.unstable:
-            terms = {k: 0.0 for k in self._reward_term_names()}
-            info = self._info(terms, False)
-            return self._safe_obs(), 0.0, False, True, info
-        terms, success, terminated = self._task_step()
-        reward = float(sum(terms.values()))
-        return self._get_obs(), reward, bool(terminated), False, self._info(terms, success)
-
-    def _safe_obs(self) -> np.ndarray:
-        return self._bounded(np.nan_to_num(np.concatenate([self._robot_obs(), self._task_obs()])))
-
-    def _reward_term_names(self) -> tuple[str, ...]:
-        return ()
-
-    def _info(self, terms: dict[str, float], success: bool) -> dict[str, Any]:
-        info: dict[str, Any] = {
-            "is_success": bool(success),
-            "tip_pos": self.idx.tip_pos(self.data),
-            "length": self.robot_length(),
-            "sim_unstable": bool(self.sim.unstable),
-            "time": float(self.data.time),
-        }
-        info.update({f"reward_{k}": float(v) for k, v in terms.items()})
-        info.update(self._task_info())
-        return info
+        ids = _WORLD0
+        state = self._state()
+        unstable = np.array([bool(self.sim.unstable)])
+        changed = self.task.scene_changes(ids[~unstable], state.time)
+        if changed.size:
+            self.task.apply_scene_change(self.model, self.data)
+        obs, reward, terminated, info = self.task.step(
+            ids, state, a[None], self.sim.setpoint_rad[None], unstable, changed
+        )
+        # A diverged simulation was reset: the episode is truncated (info["sim_unstable"]).
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(unstable[0]), _row(info)
 
     def robot_length(self) -> float:
-        """Current backbone length, m (computed once per physics state)."""
-        key = self.data.time
-        if self._length_cache[0] != key:
-            self._length_cache = (key, self.idx.length(self.data))
-        return self._length_cache[1]
+        """Current backbone length, m."""
+        return self.idx.length(self.data)
 
     def disk_centers(self) -> np.ndarray:
         """Disk-centre positions in the world frame, m, shape (n_disks, 3)."""
@@ -267,41 +216,36 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             self._renderer.close()
             self._renderer = None
 
-    # --- pickling: rebuild from constructor arguments, then restore the state -------------
-    def __getstate__(self) -> dict[str, Any]:
+    # --- episode state: pickling, teacher forcing ------------------------------------------
+    def get_episode_state(self) -> dict[str, Any]:
+        """Everything that continues this episode in an environment made with the same
+        keyword arguments (:meth:`set_episode_state`): physics, servo set-points, the task's
+        state and the random generator. Copies; nothing is shared with the environment."""
         return {
-            "kwargs": self._extra_kwargs() | self._init_kwargs,
             "state": self.sim.get_state(),
             "task": self._task_state(),
             "rng": self._np_random.bit_generator.state if self._np_random else None,
-            "last_action": self._last_action.copy(),
-            "prev_action": self._prev_action.copy(),
             "unstable": self.sim.unstable,
         }
 
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(**state["kwargs"])  # type: ignore[misc]
-        self._restore_state(state)
-
-    def _restore_state(self, state: dict[str, Any]) -> None:
-        """Continue the episode captured by ``__getstate__`` of an env made with the same
-        keyword arguments: physics, set-points, task, random generator and last actions."""
+    def set_episode_state(self, state: dict[str, Any]) -> None:
+        """Continue the episode captured by :meth:`get_episode_state`."""
         self.sim.set_state(state["state"])
         self._set_task_state(state["task"])
         if state["rng"] is not None:
             self._np_random = np.random.Generator(np.random.PCG64())
             self._np_random.bit_generator.state = state["rng"]
-        self._last_action = state["last_action"]
-        self._prev_action = state["prev_action"]
         self.sim.unstable = state["unstable"]
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"kwargs": self._extra_kwargs() | self._init_kwargs, **self.get_episode_state()}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(**state["kwargs"])  # type: ignore[misc]
+        self.set_episode_state(state)
 
     def _extra_kwargs(self) -> dict[str, Any]:
         return {f"w_{k}": v for k, v in getattr(self, "_weights", {}).items()}
-
-    def _control_term(self) -> float:
-        """``-w_control * |a_t - a_{t-1}|^2`` for the action just applied."""
-        change = self._last_action - self._prev_action
-        return -self._weights["control"] * float(np.sum(change**2))
 
     def _set_weights(self, **weights: float) -> None:
         """Validate and store reward weights (``w_<term>`` keyword arguments)."""
@@ -311,7 +255,26 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         }
 
     def _task_state(self) -> Any:
-        return None
+        """This world's task state (override to add model edits the task made)."""
+        return self.task.world_state(0)
 
     def _set_task_state(self, state: Any) -> None:
-        pass
+        self.task.set_world_state(0, state)
+
+
+def _row(info: dict[str, Any]) -> dict[str, Any]:
+    """World 0 of a task's batched ``info``, as Python scalars and fresh arrays."""
+    out: dict[str, Any] = {}
+    for key, value in info.items():
+        v = value[0]
+        if isinstance(v, np.ndarray):
+            out[key] = v.copy()
+        elif isinstance(v, np.bool_):
+            out[key] = bool(v)
+        elif isinstance(v, np.integer):
+            out[key] = int(v)
+        elif isinstance(v, np.floating):
+            out[key] = float(v)
+        else:
+            out[key] = v
+    return out

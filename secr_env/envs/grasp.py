@@ -16,10 +16,8 @@ from secr_env.tasks.grasp import (
     OBJECTS,
     OBSERVATIONS,
     GraspTask,
-    release_support,
     robot_family,
 )
-from secr_env.tasks.observation import ObservationLayout
 
 __all__ = ["HELD_MAX_DISPLACEMENT_M", "MAX_CONTACTS", "OBSERVATIONS", "GraspEnv"]
 
@@ -84,7 +82,6 @@ class GraspEnv(RollingDiskEnv):
         check_choice("object", object, (*OBJECTS, "random"))
         check_choice("observation", observation, OBSERVATIONS)
         self.observation_mode = observation
-        self._start_pos = np.zeros(3)
         for name, v in (("grasp_time_s", grasp_time_s), ("hold_time_s", hold_time_s)):
             check_real(name, v, 0.0, math.inf, hi_open=True, unit="s")
         self._set_weights(contact=w_contact, drop=w_drop, held=w_held, control=w_control)
@@ -92,28 +89,25 @@ class GraspEnv(RollingDiskEnv):
         self.randomize = bool(randomize)
         self.grasp_time_s, self.hold_time_s = float(grasp_time_s), float(hold_time_s)
         merged = {"stiffness_law": "uniform", **(robot or {})}
-        self._task: GraspTask | None = None
         super().__init__(variant=variant, robot=merged, scene="grasp_scene.xml", **kwargs)
         self._init_kwargs["robot"] = dict(robot or {})
         self.objects = self.task.objects
-        designs = GRASP_DESIGNS[robot_family(self.params.k)]
-        self._nominal = {name: d.pos_m for name, d in designs.items()}
 
-    @property
-    def task(self) -> GraspTask:
-        """The grasp task's array code, run here for one world (K = 1)."""
-        if self._task is None:  # built on first use: the base constructor asks for the layout
-            self._task = GraspTask(
-                self.model,
-                self.idx,
-                1,
-                self.sim.servo_range_rad,
-                self._weights,
-                self.grasp_time_s,
-                self.hold_time_s,
-                self.observation_mode,
-            )
-        return self._task
+    def _make_task(self) -> GraspTask:
+        designs = GRASP_DESIGNS[robot_family(self.params.k)]
+        return GraspTask(
+            self.model,
+            self.idx,
+            1,
+            self.sim.servo_range_rad,
+            self._weights,
+            self.grasp_time_s,
+            self.hold_time_s,
+            self.observation_mode,
+            self.object_choice,
+            self.randomize,
+            {name: d.pos_m for name, d in designs.items()},
+        )
 
     # World 0's task state, by name.
     @property
@@ -144,51 +138,10 @@ class GraspEnv(RollingDiskEnv):
             "observation": self.observation_mode,
         }
 
-    # --- task: the array code of secr_env.tasks.grasp with K = 1 -------------------------------
-    _ONE = np.zeros(1, dtype=int)
-
-    def _robot_layout(self) -> ObservationLayout:
-        return ObservationLayout(())  # the task's layout has the robot part (or not)
-
-    def _task_layout(self) -> ObservationLayout:
-        return self.task.layout
-
-    def _reward_term_names(self) -> tuple[str, ...]:
-        return tuple(self._weights)
-
-    def _task_reset(self) -> None:
-        self.task.reset_world(
-            0,
-            self.model,
-            self.data,
-            self.np_random,
-            self.object_choice,
-            self.randomize,
-            self._nominal,
-        )
-
-    def _reset_result(self) -> tuple[np.ndarray, dict[str, Any]]:
-        obs, info = self.task.observe(self._ONE, self._state(), self.sim.setpoint_rad[None])
-        return obs[0], _row(info)
-
-    def _step_result(
-        self, action: np.ndarray
-    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        ids = self._ONE
-        state = self._state()
-        unstable = np.array([bool(self.sim.unstable)])
-        release = self.task.releasing(ids[~unstable], state.time)
-        if release.size:
-            release_support(self.data, self.objects)
-        obs, reward, terminated, info = self.task.step(
-            ids, state, action[None], self.sim.setpoint_rad[None], unstable, release
-        )
-        return obs[0], float(reward[0]), bool(terminated[0]), bool(unstable[0]), _row(info)
-
     def _task_state(self) -> Any:
         h = self.objects[self.active]
         return {
-            "task": self.task.world_state(0),
+            "task": super()._task_state(),
             "size": self.model.geom_size[h.geom].copy(),
             "mass": float(self.model.body_mass[h.body]),
             "inertia": self.model.body_inertia[h.body].copy(),
@@ -197,7 +150,7 @@ class GraspEnv(RollingDiskEnv):
         }
 
     def _set_task_state(self, state: Any) -> None:
-        self.task.set_world_state(0, state["task"])
+        super()._set_task_state(state["task"])
         h = self.objects[self.active]
         for other in self.objects.values():
             self.model.body_gravcomp[other.body] = 0.0 if other is h else 1.0
@@ -206,21 +159,3 @@ class GraspEnv(RollingDiskEnv):
         self.model.body_inertia[h.body] = state["inertia"]
         self.model.geom_aabb[h.geom] = state["aabb"]
         self.model.geom_rbound[h.geom] = state["rbound"]
-
-
-def _row(info: dict[str, Any]) -> dict[str, Any]:
-    """World 0 of a task's batched ``info``, as Python scalars and fresh arrays."""
-    out: dict[str, Any] = {}
-    for key, value in info.items():
-        v = value[0]
-        if isinstance(v, np.ndarray):
-            out[key] = v.copy()
-        elif isinstance(v, np.bool_):
-            out[key] = bool(v)
-        elif isinstance(v, np.integer):
-            out[key] = int(v)
-        elif isinstance(v, np.floating):
-            out[key] = float(v)
-        else:
-            out[key] = v
-    return out

@@ -7,11 +7,9 @@ from typing import Any
 import numpy as np
 
 from secr_env.envs.base import RollingDiskEnv
-from secr_env.tasks.observation import ObservationLayout, field
-from secr_env.tasks.reach import reachable_workspace
+from secr_env.tasks.reach import BEND_SUCCESS_M, CONTRACT_SUCCESS_M, BendTask, ContractTask
 
-BEND_SUCCESS_M = 0.005
-CONTRACT_SUCCESS_M = 0.001
+__all__ = ["BEND_SUCCESS_M", "CONTRACT_SUCCESS_M", "BendEnv", "ContractEnv"]
 
 
 class BendEnv(RollingDiskEnv):
@@ -51,50 +49,14 @@ class BendEnv(RollingDiskEnv):
     ) -> None:
         self._set_weights(distance=w_distance, success=w_success, control=w_control)
         super().__init__(variant=variant, **kwargs)
-        self.target = np.zeros(3)
-        self._tip_error = 0.0
 
-    def _task_layout(self) -> ObservationLayout:
-        return ObservationLayout(
-            (field("target_pos_world_m", -1.0, 1.0, 3), field("target_minus_tip_m", -1.0, 1.0, 3))
-        )
+    def _make_task(self) -> BendTask:
+        return BendTask(self.model, self.idx, 1, self.sim.servo_range_rad, self._weights)
 
-    def _task_obs(self) -> np.ndarray:
-        return np.concatenate([self.target, self.target - self.idx.tip_pos(self.data)])
-
-    def _task_reset(self) -> None:
-        ws = reachable_workspace(self.params, "bend")
-        i = int(self.np_random.integers(len(ws.tip_pos)))
-        # Targets are in the robot's frame of the workspace sample, which is the world frame
-        # (same scene, same mount).
-        self.target = ws.tip_pos[i].copy()
-        self._tip_error = float(np.linalg.norm(self.idx.tip_pos(self.data) - self.target))
-
-    def _reward_term_names(self) -> tuple[str, ...]:
-        return tuple(self._weights)
-
-    def _task_step(self) -> tuple[dict[str, float], bool, bool]:
-        err = float(np.linalg.norm(self.idx.tip_pos(self.data) - self.target))
-        self._tip_error = err
-        success = err < BEND_SUCCESS_M
-        terms = {
-            "distance": -self._weights["distance"] * err / 0.05,
-            "success": self._weights["success"] * float(success),
-            "control": self._control_term(),
-        }
-        return terms, success, False
-
-    def _task_info(self) -> dict[str, Any]:
-        return {
-            "target": self.target.copy(),
-            "tip_error": self._tip_error,
-        }
-
-    def _task_state(self) -> Any:
-        return self.target.copy()
-
-    def _set_task_state(self, state: Any) -> None:
-        self.target = state.copy()
+    @property
+    def target(self) -> np.ndarray:
+        """This episode's target tip position, m, world frame."""
+        return self.task.target[0].copy()
 
 
 class ContractEnv(RollingDiskEnv):
@@ -128,47 +90,11 @@ class ContractEnv(RollingDiskEnv):
     ) -> None:
         self._set_weights(length=w_length, success=w_success, bend=w_bend, control=w_control)
         super().__init__(variant=variant, **kwargs)
-        self.target_length = self.params.length_m()
 
-    def _task_layout(self) -> ObservationLayout:
-        L = self.params.length_m()
-        return ObservationLayout(
-            (field("target_length_m", 0.0, L, 1), field("length_minus_target_m", -L, L, 1))
-        )
+    def _make_task(self) -> ContractTask:
+        return ContractTask(self.model, self.idx, 1, self.sim.servo_range_rad, self._weights)
 
-    def _task_obs(self) -> np.ndarray:
-        length = self.robot_length()
-        return np.array([self.target_length, length - self.target_length])
-
-    def _task_reset(self) -> None:
-        ws = reachable_workspace(self.params, "contract")
-        i = int(self.np_random.integers(len(ws.length)))
-        self.target_length = float(ws.length[i])
-
-    def _reward_term_names(self) -> tuple[str, ...]:
-        return tuple(self._weights)
-
-    def _task_step(self) -> tuple[dict[str, float], bool, bool]:
-        err = abs(self.robot_length() - self.target_length)
-        success = err < CONTRACT_SUCCESS_M
-        base = self.data.site_xpos[self.idx.base_site]
-        lateral = float(np.hypot(*(self.idx.tip_pos(self.data) - base)[:2]))
-        terms = {
-            "length": -self._weights["length"] * err / 0.005,
-            "success": self._weights["success"] * float(success),
-            "bend": -self._weights["bend"] * lateral / 0.05,
-            "control": self._control_term(),
-        }
-        return terms, success, False
-
-    def _task_info(self) -> dict[str, Any]:
-        return {
-            "target_length": self.target_length,
-            "length_error": abs(self.robot_length() - self.target_length),
-        }
-
-    def _task_state(self) -> Any:
-        return self.target_length
-
-    def _set_task_state(self, state: Any) -> None:
-        self.target_length = float(state)
+    @property
+    def target_length(self) -> float:
+        """This episode's target robot length, m."""
+        return float(self.task.target_length[0])

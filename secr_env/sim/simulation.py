@@ -153,6 +153,17 @@ class Simulation:
     def _warning_count(self) -> int:
         return int(sum(w.number for w in self._warnings))
 
+    def warning_numbers(self) -> list[int]:
+        """MuJoCo's warning counters of this world's ``MjData``, one per warning type."""
+        return [w.number for w in self._warnings]
+
+    def set_warning_numbers(self, numbers: list[int]) -> None:
+        """Put back counters from :meth:`warning_numbers` (after copying a state in that
+        was stepped elsewhere without a warning, so the counters read as after ``mj_step``)."""
+        for w, n in zip(self._warnings, numbers, strict=True):
+            if w.number != n:
+                w.number = n
+
     def get_state(self) -> np.ndarray:
         """Integration state (mjSTATE_INTEGRATION, warm start included) + servo set-points."""
         size = mujoco.mj_stateSize(self.model, mujoco.mjtState.mjSTATE_INTEGRATION)

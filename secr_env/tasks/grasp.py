@@ -29,15 +29,12 @@ import mujoco
 import numpy as np
 
 from secr_env.model import names as nm
-from secr_env.model.params import RobotParams
 from secr_env.sim.robot import RobotIndex
 from secr_env.sim.state import BatchState
-from secr_env.tasks.observation import (
-    ObservationLayout,
-    RobotObservation,
-    field,
-    robot_layout,
-)
+from secr_env.tasks.base import Task, distance_m
+from secr_env.tasks.observation import ObservationLayout, field
+
+__all__ = ["GraspTask", "distance_m"]  # and the constants and helpers below
 
 OBJECTS = ("box", "mouse", "duster", "cylinder")
 MASS_RANGE = (0.8, 1.2)
@@ -214,17 +211,6 @@ def release_support(data: mujoco.MjData, objects: dict[str, ObjectHandles]) -> N
     data.mocap_pos[0] = [0.0, 0.0, _PARK_Z_M]
 
 
-def distance_m(a: np.ndarray, b: np.ndarray) -> np.ndarray | float:
-    """Euclidean distance (m) between points ``a`` and ``b``, shapes (..., 3).
-
-    One formula for one world and for a batch (``np.linalg.norm`` of a single vector goes
-    through BLAS ``dot``, whose rounding can differ from a row-wise sum), so that the batched
-    grasp task gives the single environment's bits.
-    """
-    d = np.asarray(a, dtype=float) - b
-    return np.sqrt(np.sum(d * d, axis=-1))
-
-
 def object_half_extents(model: mujoco.MjModel, h: ObjectHandles) -> np.ndarray:
     """Half extents of the object's bounding box in its body frame, m, shape (3,)."""
     return model.geom_aabb[h.geom, 3:].copy()
@@ -242,14 +228,8 @@ OBSERVATIONS = ("full", "object")
 REWARD_TERMS = ("contact", "drop", "held", "control")
 
 
-def _row_sums(x: np.ndarray) -> np.ndarray:
-    """Sum of each row as numpy sums one 1-D array (pairwise): fancy indexing can return a
-    Fortran-ordered array, whose row sums numpy adds in another order."""
-    return np.ascontiguousarray(x).sum(axis=1)
-
-
-def grasp_layout(params: RobotParams, idx: RobotIndex, observation: str) -> ObservationLayout:
-    """The grasp task's observation: the robot's (``"full"``) then the object's fields."""
+def grasp_layout(observation: str) -> ObservationLayout:
+    """The grasp task's part of the observation (after the robot's, with ``"full"``)."""
     one_hot = field("object_type", 0.0, 1.0, len(OBJECTS))
     half = field("object_half_extents_m", 0.0, 0.2, 3)
     clock = (field("released", 0.0, 1.0, 1), field("episode_fraction", 0.0, 1.0, 1))
@@ -257,7 +237,7 @@ def grasp_layout(params: RobotParams, idx: RobotIndex, observation: str) -> Obse
         return ObservationLayout(
             (field("object_start_pos_world_m", -1.0, 1.0, 3), half, one_hot, *clock)
         )
-    return robot_layout(params, idx) + ObservationLayout(
+    return ObservationLayout(
         (
             field("object_pos_world_m", -1.0, 1.0, 3),
             field("object_quat_world", -1.0, 1.0, 4),
@@ -271,22 +251,31 @@ def grasp_layout(params: RobotParams, idx: RobotIndex, observation: str) -> Obse
     )
 
 
-class GraspTask:
-    """The grasp task of K worlds as array code: reset, release, observation, reward, success.
-
-    A single :class:`~secr_env.envs.grasp.GraspEnv` runs it with K = 1; the batched vector env
-    runs it with K worlds on the backend's :class:`~secr_env.sim.state.BatchState`, so both
-    execute the same floating-point operations (bit-identical on the ``cpu`` backend).
+class GraspTask(Task):
+    """The grasp task of K worlds (:class:`~secr_env.tasks.base.Task`): wrap the object, then
+    hold it once the support is taken away.
 
     Args:
-        model: a compiled grasp scene (world 0's; all worlds share its layout).
-        idx: the robot's indices in it.
-        k: number of worlds.
-        servo_range_rad: each servo's travel, rad, (3,).
-        weights: reward weights by term (:data:`REWARD_TERMS`).
+        model, idx, k, servo_range_rad, weights: as :class:`~secr_env.tasks.base.Task`.
         grasp_time_s, hold_time_s: the phases, s.
         observation: one of :data:`OBSERVATIONS`.
+        choice: the object of every episode (a name of :data:`OBJECTS` or ``"random"``).
+        randomize: randomise the object's pose, size and mass at reset.
+        nominal: each object's nominal centre, m, world frame (``GRASP_DESIGNS``).
     """
+
+    REWARD_TERMS = ("contact", "drop", "held", "control")
+    WORLD_FIELDS = (
+        *Task.WORLD_FIELDS,
+        "active",
+        "start_pos",
+        "half_extents",
+        "released",
+        "held",
+        "release_z",
+        "release_pos",
+    )
+    SCENE_FIELDS = ("eq_active", "mocap_pos")
 
     def __init__(
         self,
@@ -298,18 +287,26 @@ class GraspTask:
         grasp_time_s: float,
         hold_time_s: float,
         observation: str,
+        choice: str,
+        randomize: bool,
+        nominal: dict[str, tuple[float, float, float]],
     ) -> None:
-        self.k = k
-        self.weights = dict(weights)
         self.grasp_time_s = float(grasp_time_s)
         self.episode_s = float(grasp_time_s + hold_time_s)
         self.observation_mode = observation
-        self.layout = grasp_layout(idx.params, idx, observation)
-        self._low, self._high = self.layout.low, self.layout.high
-        self._robot_obs = RobotObservation(idx, model.nq, model.nv, servo_range_rad)
-        self._tip = idx.tip_site
-        self._slide_qpos = idx.slide_qpos
-        self._rest_length = idx.rest_length_m
+        self.choice, self.randomize, self.nominal = choice, bool(randomize), dict(nominal)
+        super().__init__(
+            model, idx, k, servo_range_rad, weights, robot_observation=observation == "full"
+        )
+        del self._config["robot_observation"]  # follows from ``observation``
+        self._config.update(
+            grasp_time_s=grasp_time_s,
+            hold_time_s=hold_time_s,
+            observation=observation,
+            choice=choice,
+            randomize=randomize,
+            nominal=nominal,
+        )
         self.objects = {n: ObjectHandles.find(model, n) for n in OBJECTS}
         handles = [self.objects[n] for n in OBJECTS]
         self._obj_body = np.array([h.body for h in handles])
@@ -329,7 +326,7 @@ class GraspTask:
         except KeyError:
             self._sensor_robot = self._sensor_any = None
         self._names = np.array(OBJECTS, dtype=object)
-        # per-world task state
+        k = self.k
         self.active = np.zeros(k, dtype=int)
         self.start_pos = np.zeros((k, 3))
         self.half_extents = np.zeros((k, 3))
@@ -337,52 +334,22 @@ class GraspTask:
         self.held = np.ones(k, dtype=bool)
         self.release_z = np.zeros(k)
         self.release_pos = np.zeros((k, 3))
-        self.last_action = np.full((k, 3), -1.0)
-        self.prev_action = np.full((k, 3), -1.0)
 
-    #: The per-world arrays (first axis the world), copied by :meth:`copy_world`.
-    WORLD_FIELDS = (
-        "active",
-        "start_pos",
-        "half_extents",
-        "released",
-        "held",
-        "release_z",
-        "release_pos",
-        "last_action",
-        "prev_action",
-    )
-
-    def copy_world(self, i: int, other: GraspTask, j: int = 0) -> None:
-        """World ``i`` takes the task state of world ``j`` of ``other``."""
-        for name in self.WORLD_FIELDS:
-            getattr(self, name)[i] = getattr(other, name)[j]
-
-    def world_state(self, i: int) -> dict[str, Any]:
-        """World ``i``'s task state (copies), for :meth:`set_world_state`."""
-        return {name: np.copy(getattr(self, name)[i]) for name in self.WORLD_FIELDS}
-
-    def set_world_state(self, i: int, state: dict[str, Any]) -> None:
-        for name in self.WORLD_FIELDS:
-            getattr(self, name)[i] = state[name]
+    def _task_layout(self) -> ObservationLayout:
+        return grasp_layout(self.observation_mode)
 
     # --- reset -----------------------------------------------------------------------------
     def reset_world(
-        self,
-        i: int,
-        model: mujoco.MjModel,
-        data: mujoco.MjData,
-        rng: np.random.Generator,
-        choice: str,
-        randomize: bool,
-        nominal: dict[str, tuple[float, float, float]],
+        self, i: int, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator
     ) -> None:
-        """Draw world ``i``'s object (``choice``: a name or ``"random"``), its pose, size and
-        mass from ``rng``, and set it up in the world's ``model`` and ``data``."""
+        """Draw world ``i``'s object, its pose, size and mass from ``rng``, and set it up in
+        the world's ``model`` and ``data``."""
+        super().reset_world(i, model, data, rng)
+        choice = self.choice
         active = OBJECTS[int(rng.integers(len(OBJECTS)))] if choice == "random" else choice
-        pos = np.array(nominal[active])
+        pos = np.array(self.nominal[active])
         size_scale = mass_scale = 1.0
-        if randomize:
+        if self.randomize:
             pos = pos + rng.uniform(-1.0, 1.0, 3) * POS_NOISE_M
             size_scale = float(rng.uniform(*SIZE_RANGE))
             mass_scale = float(rng.uniform(*MASS_RANGE))
@@ -394,121 +361,92 @@ class GraspTask:
         self.held[i] = True
         self.release_z[i] = pos[2]
         self.release_pos[i] = pos
-        self.last_action[i] = -1.0
-        self.prev_action[i] = -1.0
 
-    # --- one control step ------------------------------------------------------------------
-    def releasing(self, ids: np.ndarray, time: np.ndarray) -> np.ndarray:
-        """Of worlds ``ids``, those whose support is taken away after this step (``time``:
-        every world's time, s, (K,))."""
+    # --- release -----------------------------------------------------------------------------
+    def scene_changes(self, ids: np.ndarray, time: np.ndarray) -> np.ndarray:
+        """Of worlds ``ids``, those whose support is taken away after this step."""
         due = ~self.released[ids] & (time[ids] >= self.grasp_time_s - 1e-9)
         return ids[due]
 
-    def step(
-        self,
-        ids: np.ndarray,
-        s: BatchState,
-        actions: np.ndarray,
-        setpoints: np.ndarray,
-        unstable: np.ndarray,
-        released_now: np.ndarray,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        """Task step of worlds ``ids`` after their physics step.
+    def apply_scene_change(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        release_support(data, self.objects)
 
-        Args:
-            ids: stepped worlds, int, (n,); ``s`` has a row for each of the K worlds.
-            s: the state of the worlds.
-            actions: the clipped actions of worlds ``ids``, float64, (n, 3).
-            setpoints: their servo set-points after the step, rad, (n, 3).
-            unstable: worlds of ``ids`` whose simulation diverged, bool, (n,).
-            released_now: worlds (of ``ids``) whose support was just taken away.
+    def _scene_changed(self, changed: np.ndarray, s: BatchState) -> None:
+        if changed.size:
+            body = self._obj_body[self.active[changed]]
+            self.released[changed] = True
+            self.release_z[changed] = s.xpos[changed, body, 2]
+            self.release_pos[changed] = s.xpos[changed, body]
 
-        Returns:
-            ``obs`` (n, obs_dim) float32, ``reward`` (n,), ``terminated`` (n,), and the
-            ``info`` entries as (n, ...) arrays (``is_success``, ``reward_<term>``, ...).
-        """
-        w = self.weights
-        self.prev_action[ids], self.last_action[ids] = self.last_action[ids], actions
-        if released_now.size:
-            body = self._obj_body[self.active[released_now]]
-            self.released[released_now] = True
-            self.release_z[released_now] = s.xpos[released_now, body, 2]
-            self.release_pos[released_now] = s.xpos[released_now, body]
-        active = self.active[ids]
-        pos = s.xpos[ids, self._obj_body[active]]
-        released = self.released[ids]
+    # --- terms, observation, info ----------------------------------------------------------
+    def _measure(self, ids: np.ndarray, s: BatchState) -> dict[str, Any]:
+        pos = s.xpos[ids, self._obj_body[self.active[ids]]]
         n, force, other = self._contacts(ids, s)
-        moved = np.where(released, distance_m(pos, self.release_pos[ids]), 0.0)
+        moved = np.where(self.released[ids], distance_m(pos, self.release_pos[ids]), 0.0)
+        return {"pos": pos, "n": n, "force": force, "other": other, "moved": moved}
+
+    def _terms(
+        self, ids: np.ndarray, s: BatchState, m: dict[str, Any], unstable: np.ndarray
+    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
+        w = self.weights
+        released = self.released[ids]
+        moved, other = m["moved"], m["other"]
         # Touching nothing else and staying put: over the hold phase a free fall would drop
         # metres, so the robot carries it (a momentary gap in the contact list is no loss).
         held = released & ~other & (moved < HELD_MAX_DISPLACEMENT_M)
         lost = released & (other | (moved >= HELD_MAX_DISPLACEMENT_M))
         self.held[ids[released & ~held & ~unstable]] = False
-        change = self.last_action[ids] - self.prev_action[ids]
         terms = {
-            "contact": w["contact"] * np.minimum(n, MAX_CONTACTS) / MAX_CONTACTS,
+            "contact": w["contact"] * np.minimum(m["n"], MAX_CONTACTS) / MAX_CONTACTS,
             "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
             "held": w["held"] * held.astype(float),
-            "control": -w["control"] * np.sum(change**2, axis=1),
         }
-        success = released & self.held[ids] & ~unstable
-        terminated = lost & ~unstable
-        reward = np.zeros(len(ids))
-        for name in REWARD_TERMS:
-            terms[name] = np.where(unstable, 0.0, terms[name])
-            reward = reward + terms[name]
-        obs = self._obs(ids, s, setpoints, n, force, unstable)
-        info = self._info(ids, s, pos, n, force, moved, unstable)
-        info["is_success"] = success
-        info.update({f"reward_{k}": v for k, v in terms.items()})
-        return obs, reward, terminated, info
+        return terms, released & self.held[ids], lost
 
-    def observe(
-        self, ids: np.ndarray, s: BatchState, setpoints: np.ndarray
-    ) -> tuple[np.ndarray, dict[str, Any]]:
-        """Observation (n, obs_dim) float32 and ``info`` of worlds ``ids`` without a step (after
-        a reset): ``is_success`` False, no reward terms."""
-        active = self.active[ids]
-        pos = s.xpos[ids, self._obj_body[active]]
-        n, force, _ = self._contacts(ids, s)
-        moved = np.where(self.released[ids], distance_m(pos, self.release_pos[ids]), 0.0)
-        none = np.zeros(len(ids), dtype=bool)
-        info = self._info(ids, s, pos, n, force, moved, none)
-        info["is_success"] = none.copy()
-        return self._obs(ids, s, setpoints, n, force, none), info
-
-    def _info(
-        self,
-        ids: np.ndarray,
-        s: BatchState,
-        pos: np.ndarray,
-        n: np.ndarray,
-        force: np.ndarray,
-        moved: np.ndarray,
-        unstable: np.ndarray,
-    ) -> dict[str, Any]:
+    def _task_info(self, ids: np.ndarray, s: BatchState, m: dict[str, Any]) -> dict[str, Any]:
         released = self.released[ids]
-        z = pos[:, 2]
+        z = m["pos"][:, 2]
         return {
-            "is_success": None,  # set by the caller (keeps the key first)
-            "tip_pos": s.site_xpos[ids, self._tip],
-            "length": self._rest_length + _row_sums(s.qpos[ids][:, self._slide_qpos]),
-            "sim_unstable": unstable,
-            "time": s.time[ids],
             "object": self._names[self.active[ids]],
-            "object_pos": pos,
+            "object_pos": m["pos"],
             "released": released,
-            "contacts": n,
-            "contact_force": force,
+            "contacts": m["n"],
+            "contact_force": m["force"],
             "object_drop": np.where(released, np.maximum(0.0, self.release_z[ids] - z), 0.0),
-            "object_displacement": moved,
+            "object_displacement": m["moved"],
         }
+
+    def _task_obs(self, ids: np.ndarray, s: BatchState, m: dict[str, Any]) -> list[np.ndarray]:
+        n = len(ids)
+        active = self.active[ids]
+        one_hot = np.zeros((n, len(OBJECTS)))
+        one_hot[np.arange(n), active] = 1.0
+        frac = np.minimum(s.time[ids] / self.episode_s, 1.0)
+        released = self.released[ids].astype(float)
+        if self.observation_mode == "object":
+            return [self.start_pos[ids], self.half_extents[ids], one_hot, released, frac]
+        body = self._obj_body[active]
+        qv = self._obj_qvel[active][:, None] + np.arange(3)
+        return [
+            s.xpos[ids, body],
+            s.xquat[ids, body],
+            np.take_along_axis(s.qvel[ids], qv, axis=1),
+            self.half_extents[ids],
+            one_hot,
+            np.minimum(m["n"], MAX_CONTACTS) / MAX_CONTACTS,
+            m["force"],
+            released,
+            frac,
+        ]
 
     def sensor_overflow(self, ids: np.ndarray, s: BatchState) -> bool:
-        """Whether a world of ``ids`` has more robot contacts than its sensor's force slots
-        (the contact lists must then be read instead)."""
-        if s.sensordata is None or self._sensor_robot is None:
-            return False
+        """Whether the contacts of worlds ``ids`` must be read from the contact lists: a world
+        has more robot contacts than its sensor's force slots, or the scene of a state without
+        contact lists has no contact sensors."""
+        if s.sensordata is None:
+            return False  # the state carries the contact lists
+        if self._sensor_robot is None:
+            return True
         found = s.sensordata[ids, self._sensor_robot[self.active[ids]]]
         return bool(np.any(found > CONTACT_SENSOR_SLOTS))
 
@@ -518,7 +456,7 @@ class GraspTask:
         """Per world of ``ids``: robot-object contacts (int), their total normal force (N) and
         whether the object touches anything else."""
         if s.sensordata is not None and self._sensor_robot is not None:
-            return self._sensor_contacts(ids, s)
+            return self._sensor_contacts(ids, s)  # the resident cpu batch: no contact lists
         k = len(s.time)
         cw = s.contact_world
         g = s.contact_geom
@@ -553,46 +491,3 @@ class GraspTask:
             force = force + np.where(j < n, np.abs(rows[m, adr + 4 * j + 1]), 0.0)
         other = rows[m, self._sensor_any[active]].astype(np.int64) > n
         return n, force, other
-
-    def _obs(
-        self,
-        ids: np.ndarray,
-        s: BatchState,
-        setpoints: np.ndarray,
-        n: np.ndarray,
-        f: np.ndarray,
-        unstable: np.ndarray,
-    ) -> np.ndarray:
-        raw = self._raw_obs(ids, s, setpoints, n, f)
-        if unstable.any():
-            raw[unstable] = np.nan_to_num(raw[unstable])
-        return np.minimum(np.maximum(raw, self._low), self._high).astype(np.float32)
-
-    def _raw_obs(
-        self, ids: np.ndarray, s: BatchState, setpoints: np.ndarray, n: np.ndarray, f: np.ndarray
-    ) -> np.ndarray:
-        m = len(ids)
-        active = self.active[ids]
-        one_hot = np.zeros((m, len(OBJECTS)))
-        one_hot[np.arange(m), active] = 1.0
-        frac = np.minimum(s.time[ids] / self.episode_s, 1.0)
-        released = self.released[ids].astype(float)
-        if self.observation_mode == "object":
-            cols = [self.start_pos[ids], self.half_extents[ids], one_hot, released, frac]
-            return np.concatenate([c.reshape(m, -1) for c in cols], axis=1)
-        v = s.qvel[ids]
-        body = self._obj_body[active]
-        qv = self._obj_qvel[active][:, None] + np.arange(3)
-        cols = [
-            self._robot_obs(s, ids, setpoints),
-            s.xpos[ids, body],
-            s.xquat[ids, body],
-            np.take_along_axis(v, qv, axis=1),
-            self.half_extents[ids],
-            one_hot,
-            np.minimum(n, MAX_CONTACTS) / MAX_CONTACTS,
-            f,
-            released,
-            frac,
-        ]
-        return np.concatenate([c.reshape(m, -1) for c in cols], axis=1)

@@ -45,7 +45,6 @@ def make_vec_env(
     seed: int,
     env_kwargs: dict[str, Any] | None = None,
     vec_backend: str = "none",
-    vec_task_code: str = "per_world",
     **make_kw: Any,
 ):
     """The training VecEnv; env ``i`` seeded ``seed+i``.
@@ -53,8 +52,7 @@ def make_vec_env(
     ``vec_backend="none"``: SubprocVecEnv (forkserver) for ``n_envs > 1``, else DummyVecEnv, each
     env in a Monitor. ``"cpu"`` / ``"warp"``: one :class:`~secr_env.vector.BatchedVectorEnv` of
     ``n_envs`` worlds in this process, behind :class:`~secr_env.vector.SB3BatchedVecEnv` and a
-    VecMonitor (same episode statistics); ``vec_task_code`` is its ``task_code``
-    (``"batched"``: the grasp task vectorised over worlds).
+    VecMonitor (same episode statistics).
 
     A script that calls this with ``n_envs > 1`` and ``vec_backend="none"`` needs an
     ``if __name__ == "__main__":`` guard.
@@ -67,11 +65,6 @@ def make_vec_env(
         raise ValueError(
             f"invalid vec_backend={vec_backend!r}: allowed one of {list(VEC_BACKENDS)}"
         )
-    if vec_backend == "none" and vec_task_code != "per_world":
-        raise ValueError(
-            f"invalid vec_task_code={vec_task_code!r} with vec_backend='none': allowed "
-            "'per_world' (task_code='batched' needs vec_backend 'cpu' or 'warp')"
-        )
     if vec_backend != "none":
         from secr_env.vector import BatchedVectorEnv, SB3BatchedVecEnv
 
@@ -80,7 +73,6 @@ def make_vec_env(
             qualified_id(env_id).split(":", 1)[-1],
             n_envs,
             backend=vec_backend,
-            task_code=vec_task_code,
             **kwargs,
         )
         venv = VecMonitor(SB3BatchedVecEnv(batched), info_keywords=INFO_KEYWORDS)

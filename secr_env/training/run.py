@@ -202,7 +202,6 @@ def train(cfg: TrainConfig) -> TrainResult:
             cfg.seed,
             cfg.env_kwargs,
             vec_backend=cfg.vec_backend,
-            vec_task_code=cfg.vec_task_code,
         )
         if normalize:
             vn_path = vecnormalize_path_for(cfg.resume) if cfg.resume else None

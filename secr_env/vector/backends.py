@@ -1,10 +1,11 @@
 """Batched physics backends: advance K worlds by one control step in one call.
 
 A backend steps the MuJoCo state of K :class:`~secr_env.sim.simulation.Simulation` worlds. It
-reads each world's state from its own ``MjData``, runs ``frame_skip`` physics steps for all of
-them at once, and writes every field back into the world's ``MjData`` (derived quantities
-included, one physics step behind the state as after ``mj_step``), so the single environment's
-own reward, observation and termination code runs unchanged on the result.
+keeps the worlds' state between steps, reading a world's ``MjData`` only after it was reset or
+edited (:meth:`PhysicsBackend.models_changed`, :meth:`PhysicsBackend.upload`), runs
+``frame_skip`` physics steps for all of them at once, and returns what the tasks read as one
+:class:`~secr_env.sim.state.BatchState` (:meth:`PhysicsBackend.batch_state`);
+:meth:`PhysicsBackend.write_back` copies one world's state into its ``MjData`` on request.
 
 * :class:`CpuBackend` uses ``mujoco.batch.Batch`` (MuJoCo's C++ thread pool, persistent: one
   ``MjData`` per world, with each world on its own ``MjModel``). It is bit-identical to
@@ -14,8 +15,9 @@ own reward, observation and termination code runs unchanged on the result.
   MuJoCo only to a tolerance.
 
 A world whose step raised a MuJoCo warning (divergence, full contact buffer, ...) or error is
-reported as failed; the caller then re-runs that world's control step serially with the single
-environment's code, which reproduces its divergence handling exactly.
+reported as failed. Where the backend can put the world's state from before the step back
+(:attr:`PhysicsBackend.exact_fallback`: ``cpu``), the caller re-runs that control step serially
+with the single environment's code, which reproduces its divergence handling exactly.
 """
 
 from __future__ import annotations
@@ -57,8 +59,13 @@ class PhysicsBackend:
         self.sims = list(sims)
         self.frame_skip = sims[0].frame_skip
 
+    #: Whether :meth:`restore` can put a failed world's state from before the step into its
+    #: ``MjData``, so that the step can be re-run serially in C MuJoCo.
+    exact_fallback = False
+
     def models_changed(self, ids: Sequence[int]) -> None:
-        """Worlds ``ids`` had their ``MjModel`` edited (a reset randomised the object)."""
+        """Worlds ``ids`` were reset or edited (model or state): the next step reads them
+        from their ``MjModel`` and ``MjData``."""
 
     def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
         """Advance worlds ``ids`` (sorted, unique) by ``frame_skip`` physics steps.
@@ -68,27 +75,26 @@ class PhysicsBackend:
             ctrl: full ``ctrl`` vector of each of those worlds, shape (n, nu).
 
         Returns:
-            ``ok``, bool, shape (n,): False where the world raised a MuJoCo warning or error and
-            must be re-stepped serially (its ``MjData`` is untouched).
+            ``ok``, bool, shape (n,): False where the world raised a MuJoCo warning or error
+            (or, without warnings, turned non-finite).
         """
         raise NotImplementedError
 
     def write_back(self, i: int) -> None:
-        """Copy the stepped world ``i`` (state and derived fields) into its ``MjData``."""
+        """Copy world ``i``'s current state (and derived fields) into its ``MjData``."""
         raise NotImplementedError
 
-    #: True when the backend keeps the worlds' state between steps (under
-    #: ``task_code="batched"``): the worlds' ``MjData`` are then read only after
-    #: :meth:`models_changed` (a reset) or :meth:`upload`, and the state after a step comes
-    #: from :meth:`batch_state`.
-    resident = False
+    def restore(self, i: int) -> None:
+        """Put world ``i``'s state from before the last step into its ``MjData`` (backends
+        with :attr:`exact_fallback`); the next step reads the world from it again."""
+        raise NotImplementedError(f"backend {self.name!r} cannot restore a world")
 
     def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
-        """Resident backends: take fields ``names`` of worlds ``ids`` from their ``MjData``
-        (the task changed them, e.g. opened the support's clamp)."""
+        """Take fields ``names`` of worlds ``ids`` from their ``MjData`` (the task changed
+        them, e.g. opened the support's clamp)."""
 
     def batch_state(self) -> BatchState:
-        """The state of all worlds after the last :meth:`step` (resident backends)."""
+        """The state of all worlds after the last :meth:`step`."""
         raise NotImplementedError
 
     def close(self) -> None:
@@ -104,6 +110,7 @@ class CpuBackend(PhysicsBackend):
     """
 
     name = "cpu"
+    exact_fallback = True
 
     def __init__(self, sims: Sequence[Simulation], nthread: int | None = None) -> None:
         super().__init__(sims)
@@ -119,24 +126,10 @@ class CpuBackend(PhysicsBackend):
         self._ctrl = self._batch.bind("ctrl")
         self._warning = self._batch.warning  # (K, mjNWARNING, [lastinfo, number]), writable
         self._models_dirty = False
-        self._resident = False
         self._dirty = np.ones(len(sims), dtype=bool)
-        self._binds: dict[str, np.ndarray] = {}
+        # Output fields are copied out after every call from their registration on.
+        self._binds = {name: self._batch.bind(name) for name in _BOUND_FIELDS}
         self._before: tuple[np.ndarray, np.ndarray] | None = None
-
-    @property  # type: ignore[override]
-    def resident(self) -> bool:
-        """Resident: the batch keeps the worlds' state between steps (``batch_state`` reads
-        its bound arrays; ``MjData`` is read only for reset worlds and written never)."""
-        return self._resident
-
-    @resident.setter
-    def resident(self, value: bool) -> None:
-        self._resident = bool(value)
-        if self._resident and not self._binds:
-            # Output fields are copied out after every call from their registration on.
-            for name in _BOUND_FIELDS:
-                self._binds[name] = self._batch.bind(name)
 
     def models_changed(self, ids: Sequence[int]) -> None:
         # The batch reads the caller models but must be told again after one was edited.
@@ -145,8 +138,6 @@ class CpuBackend(PhysicsBackend):
             self._dirty[np.asarray(ids, dtype=int)] = True
 
     def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
-        if not self._resident:
-            return  # the next step reads every world's MjData anyway
         rows = np.asarray(ids, dtype=int)
         for name in names:
             view = self._batch.bind(name)
@@ -155,10 +146,8 @@ class CpuBackend(PhysicsBackend):
             )
 
     def restore(self, i: int) -> None:
-        """Resident: put world ``i``'s state from before the last step into its ``MjData``
-        (to re-step it serially there); the next step reads the world from it again."""
         if self._before is None:
-            raise RuntimeError("restore() before a resident step")
+            raise RuntimeError("restore() before a step")
         ids, rows = self._before
         s = self.sims[i]
         mujoco.mj_setState(s.model, s.data, rows[int(np.searchsorted(ids, i))], _INTEGRATION)
@@ -177,13 +166,12 @@ class CpuBackend(PhysicsBackend):
         if self._models_dirty:
             self._batch.set_models([s.model for s in self.sims])
             self._models_dirty = False
-        fresh = ids[self._dirty[ids]] if self._resident else ids
+        fresh = ids[self._dirty[ids]]
         for i in fresh:
             s = self.sims[i]
             mujoco.mj_getState(s.model, s.data, self._state[i], _INTEGRATION)
-        if self._resident:
-            self._dirty[fresh] = False
-            self._before = (np.array(ids), self._state[ids].copy())
+        self._dirty[fresh] = False
+        self._before = (np.array(ids), self._state[ids].copy())
         self._ctrl[ids] = ctrl
         # Zeroed per call: a warning during this call then shows as a count >= 1 (a divergence
         # resets MjData, counters included, before counting, so totals alone could hide it).
@@ -198,13 +186,13 @@ class CpuBackend(PhysicsBackend):
         return ~(failed | warned)
 
     def write_back(self, i: int) -> None:
+        if self._dirty[i]:
+            return  # reset, restored or edited since: its MjData is the current state
         s = self.sims[i]
-        before = [w.number for w in s._warnings]
+        before = s.warning_numbers()
         self._batch.get_data(i, s.data)
         # No warning happened in this call: keep the world's own counters, as mj_step would.
-        for w, n in zip(s._warnings, before, strict=True):
-            if w.number != n:
-                w.number = n
+        s.set_warning_numbers(before)
 
     def close(self) -> None:
         self._batch = None
@@ -371,9 +359,8 @@ class WarpBackend(PhysicsBackend):
             )
         self._graph: Any = None
         self._host: _HostView | None = None
-        self._stepped = np.zeros(k, dtype=bool)
         self._time = np.array([sim.data.time for sim in sims])  # float64, as C MuJoCo's
-        self._dirty = np.ones(k, dtype=bool)  # resident: state to be read from MjData
+        self._dirty = np.ones(k, dtype=bool)  # state to be read from MjData
         self._upload_models()
 
     # --- model ----------------------------------------------------------------------------
@@ -427,9 +414,9 @@ class WarpBackend(PhysicsBackend):
     def step(self, ids: np.ndarray, ctrl: np.ndarray) -> np.ndarray:
         wp = self.wp
         with wp.ScopedDevice(self.device):
-            # Resident: the device holds every world's state; only worlds reset since the
-            # last step are read from their MjData.
-            fresh = ids[self._dirty[ids]] if self.resident else ids
+            # The device holds every world's state; only worlds reset since the last step
+            # are read from their MjData.
+            fresh = ids[self._dirty[ids]]
             if fresh.size:
                 for name in _STATE_FIELDS:
                     self._gather(name, fresh)
@@ -458,8 +445,6 @@ class WarpBackend(PhysicsBackend):
             wp.synchronize_device(self.device)
         qpos, qvel = self._d.qpos.numpy()[ids], self._d.qvel.numpy()[ids]
         ok = np.isfinite(qpos).all(axis=1) & np.isfinite(qvel).all(axis=1)
-        self._stepped[:] = False
-        self._stepped[ids] = True
         self._host = _HostView(self._d, wp.array)
         return ok
 
@@ -504,8 +489,10 @@ class WarpBackend(PhysicsBackend):
         )
 
     def write_back(self, i: int) -> None:
-        if not self._stepped[i]:
-            raise RuntimeError(f"world {i} was not stepped in the last call")
+        if self._dirty[i]:
+            return  # reset or edited since: its MjData is the current state
+        if self._host is None:
+            raise RuntimeError("write_back() before the first step")
         s = self.sims[i]
         self.mjw.get_data_into(s.data, s.model, self._host, world_id=i)
         s.data.time = self._time[i]

@@ -1,17 +1,17 @@
 """A gymnasium ``VectorEnv`` whose K worlds are stepped in one batched physics call.
 
 :class:`BatchedVectorEnv` holds K single environments made exactly as ``gym.make(env_id,
-**kwargs)`` makes them (same wrappers, same task code, each seeded as ``env.reset(seed=...)``
-seeds it) and replaces only their physics stepping: before the K ``env.step`` calls, one batched
-call of the chosen backend advances all K worlds by ``frame_skip`` physics steps; each world's
-``Simulation.step`` then takes its result instead of stepping itself. Reward, observation,
-termination, truncation (time limit), ``info`` and randomisation are the single environment's
-own code, so they cannot drift from it. Autoreset, ``info`` batching and seeding are those of
-:class:`gymnasium.vector.SyncVectorEnv` (``AutoresetMode.NEXT_STEP``), which this class extends.
+**kwargs)`` makes them (each seeded as ``env.reset(seed=...)`` seeds it): their resets are the
+single environment's own code. A step advances all K worlds in one call of the chosen physics
+backend, then runs the environment's task (:mod:`secr_env.tasks`) for all of them at once: the
+same array code that a single environment runs for its one world, so observations, rewards,
+termination, success and ``info`` cannot drift from it. Autoreset (``NEXT_STEP``), ``info``
+batching and seeding are those of :class:`gymnasium.vector.SyncVectorEnv`, which this class
+extends.
 
-Exactness: the ``cpu`` backend is bit-identical to K separate environments. A world whose batched
-step raised a MuJoCo warning or error, or whose action the batched path does not recognise, is
-stepped serially by the single environment's code, so divergence handling is exact too.
+Exactness: the ``cpu`` backend is bit-identical to K separate environments. A world whose
+batched step raised a MuJoCo warning or error is re-stepped by the single environment's code
+from its state before the step, so divergence handling is exact too.
 """
 
 from __future__ import annotations
@@ -28,21 +28,9 @@ from secr_env.envs.base import RollingDiskEnv
 from secr_env.envs.grasp import GraspEnv
 from secr_env.sim.simulation import Simulation, rate_limited_setpoints, servo_targets
 from secr_env.sim.state import BatchState
-from secr_env.tasks.grasp import GraspTask, add_contact_sensors, release_support
+from secr_env.tasks.base import Task
+from secr_env.tasks.grasp import add_contact_sensors
 from secr_env.vector.backends import BACKENDS, PhysicsBackend, make_backend
-
-#: Values of ``task_code``: the single env's own task code on each world, or the vectorised
-#: task (the grasp task only).
-TASK_CODES = ("per_world", "batched")
-
-
-class _Pending:
-    """The batched result waiting for world ``i``'s ``Simulation.step`` call."""
-
-    __slots__ = ("ok", "setpoint", "target")
-
-    def __init__(self, target: np.ndarray, setpoint: np.ndarray, ok: bool) -> None:
-        self.target, self.setpoint, self.ok = target, setpoint, ok
 
 
 class BatchedVectorEnv(SyncVectorEnv):
@@ -56,24 +44,17 @@ class BatchedVectorEnv(SyncVectorEnv):
         backend_options: for ``"cpu"``: ``nthread`` (default all cores); for ``"warp"``:
             ``device`` (e.g. ``"cuda:0"``, ``"cpu"``), ``nconmax``, ``njmax`` (per world).
         copy: return copies of the batched observations (as ``SyncVectorEnv``).
-        task_code: ``"per_world"`` (default): each world's step (observation, reward,
-            termination, ``info``) is the single environment's own code, for every task.
-            ``"batched"``: the grasp task vectorised over the worlds
-            (:class:`~secr_env.tasks.grasp.GraspTask`, the single env's own array code run
-            on K worlds at once), with the same results; resets
-            stay the single env's code. The state then stays in the backend between steps
-            and only arrays for all worlds reach the task, and ``worlds[i].data`` holds world
-            ``i``'s reset state, not its current one. On ``cpu`` the grasp scene gets two
-            contact sensors per object (:func:`~secr_env.tasks.grasp.add_contact_sensors`;
-            they do not act on the physics), read from the batch's ``sensordata``; a step
-            with more robot contacts than sensor slots reads the contact lists instead. On
-            ``warp`` this is what a GPU needs to run thousands of worlds (per world and step
-            the host work falls from the single env's ~300 us to a few us; README, "Batched
-            simulation"); there a world whose state turns non-finite ends its episode as a
-            diverged single env does (truncated, ``info["sim_unstable"]``) instead of being
-            re-stepped in C MuJoCo.
         **env_kwargs: keyword arguments of ``gym.make`` for every world (``max_episode_steps``,
             ``object``, ``robot``, reward weights, ...).
+
+    The worlds' state stays in the backend between steps; ``worlds[i].data`` and the
+    world's task state are brought up to date by :meth:`sync_world` (the SB3 adapter's
+    ``get_attr`` / ``env_method`` do it). On ``cpu`` the grasp scene gets two contact sensors
+    per object (:func:`~secr_env.tasks.grasp.add_contact_sensors`; they do not act on the
+    physics), read from the batch's ``sensordata``; a step with more robot contacts than
+    sensor slots reads the contact lists instead. On ``warp`` a world whose state turns
+    non-finite ends its episode as a diverged single env does (truncated,
+    ``info["sim_unstable"]``) instead of being re-stepped in C MuJoCo.
 
     Spaces: ``action_space`` is ``Box(-1, 1, (K, 3), float32)``; ``observation_space`` is the
     single environment's, batched to ``(K, obs_dim)``. ``reset(seed=s)`` seeds world ``i`` with
@@ -95,12 +76,9 @@ class BatchedVectorEnv(SyncVectorEnv):
         backend: str = "cpu",
         backend_options: dict[str, Any] | None = None,
         copy: bool = True,
-        task_code: str = "per_world",
         **env_kwargs: Any,
     ) -> None:
         num_envs = check_int("num_envs", num_envs, 1)
-        if task_code not in TASK_CODES:
-            raise ValueError(f"invalid task_code={task_code!r}: allowed one of {list(TASK_CODES)}")
         if backend not in BACKENDS:
             raise ValueError(f"invalid backend={backend!r}: allowed one of {list(BACKENDS)}")
         if env_kwargs.get("render_mode") is not None:
@@ -112,13 +90,10 @@ class BatchedVectorEnv(SyncVectorEnv):
             raise ValueError(f"invalid backend_options={backend_options!r}: allowed a dict")
         self.env_id = env_id
         self.env_kwargs = dict(env_kwargs)
-
-        if task_code == "batched" and not _is_grasp_entry_point(env_id):
-            raise _no_batched_task(env_id)
         world_kwargs = dict(env_kwargs)
-        if task_code == "batched" and backend == "cpu":
-            # The batched grasp task reads contacts from sensors, which mujoco.batch returns
-            # for all worlds in one array (the contact lists would need a copy of each world's
+        if backend == "cpu" and _is_grasp_entry_point(env_id):
+            # The grasp task reads contacts from sensors, which mujoco.batch returns for all
+            # worlds in one array (the contact lists would need a copy of each world's
             # MjData). Sensors do not act on the physics: tested bit-identical.
             world_kwargs["scene_hook"] = _with_contact_sensors(env_kwargs.get("scene_hook"))
 
@@ -131,33 +106,15 @@ class BatchedVectorEnv(SyncVectorEnv):
         for e in self.envs:
             u = e.unwrapped
             if not isinstance(u, RollingDiskEnv):
+                super().close()
                 raise ValueError(
                     f"invalid env_id={env_id!r}: allowed a secr_env rolling-disk environment"
                 )
             self.worlds.append(u)
-        self.task_code = task_code
-        self._task: GraspTask | None = None
-        self._max_episode_steps: int | None = None
+        #: The worlds' task, K worlds of the single environment's task class.
+        self.task: Task = self.worlds[0].task.batched(self.num_envs)
+        self._max_episode_steps = _time_limit(self.envs[0])
         self._elapsed = np.zeros(self.num_envs, dtype=int)
-        if task_code == "batched":
-            # The entry point was checked above; an entry point that is a factory function
-            # is known only now.
-            if not isinstance(self.worlds[0], GraspEnv):
-                super().close()
-                raise _no_batched_task(env_id)
-            w0 = self.worlds[0]
-            t0 = w0.task  # type: ignore[attr-defined]
-            self._task = GraspTask(
-                w0.model,
-                w0.idx,
-                self.num_envs,
-                w0.sim.servo_range_rad,
-                t0.weights,
-                w0.grasp_time_s,  # type: ignore[attr-defined]
-                w0.hold_time_s,  # type: ignore[attr-defined]
-                t0.observation_mode,
-            )
-            self._max_episode_steps = _time_limit(self.envs[0])
         self.sims: list[Simulation] = [w.sim for w in self.worlds]
         self.backend_name = backend
         try:
@@ -168,72 +125,22 @@ class BatchedVectorEnv(SyncVectorEnv):
             super().close()
             raise
         self.metadata["backend"] = backend
-        self.backend.resident = self._task is not None
         self._setpoints = np.zeros((self.num_envs, 3))
         self._ctrl = np.stack([s.data.ctrl for s in self.sims])
-        self._pending: list[_Pending | None] = [None] * self.num_envs
-        self._serial_steps = [s.step for s in self.sims]
         self._servo_range_rad = np.stack([s.servo_range_rad for s in self.sims])
         self._max_servo_step = np.array([[s.max_servo_step_rad] for s in self.sims])
-        for i, s in enumerate(self.sims):
-            # Only the physics call is replaced; everything around it is the env's own code.
-            s.step = self._commit_fn(i)  # type: ignore[method-assign]
-        #: worlds stepped serially because their batched step failed (diagnostics).
+        #: worlds re-stepped serially because their batched step failed (diagnostics).
         self.serial_fallbacks = 0
         #: steps whose contacts were read from the contact lists because a world had more
         #: robot contacts than its contact sensor's slots (diagnostics).
         self.sensor_overflows = 0
-
-    # --- physics --------------------------------------------------------------------------
-    def _commit_fn(self, i: int) -> Callable[[np.ndarray], bool]:
-        sim = self.sims[i]
-        serial = self._serial_steps[i]
-        venv = self
-
-        def step(target_rad: np.ndarray) -> bool:
-            p = venv._pending[i]
-            venv._pending[i] = None
-            if p is None or not p.ok or not np.array_equal(target_rad, p.target):
-                if p is not None:
-                    venv.serial_fallbacks += 1
-                return serial(target_rad)
-            venv.backend.write_back(i)
-            sim.setpoint_rad = p.setpoint
-            return sim.check_finite()
-
-        return step
-
-    def _batched_physics(self, actions: np.ndarray) -> None:
-        """Step every world that will step (not autoresetting) in one backend call."""
-        ids = np.flatnonzero(~self._autoreset_envs)
-        if ids.size == 0:
-            return
-        sims = [self.sims[i] for i in ids]
-        # The arithmetic of RollingDiskEnv.step and Simulation.step before mj_step, for all
-        # worlds at once (elementwise, so the same bits); a mismatch is caught in the commit
-        # and stepped serially.
-        a = np.asarray(actions[ids], dtype=np.float64)
-        a = np.minimum(np.maximum(a, -1.0), 1.0)
-        targets = servo_targets(a, self._servo_range_rad[ids])
-        setpoints = rate_limited_setpoints(
-            np.stack([s.setpoint_rad for s in sims]),
-            targets,
-            self._max_servo_step[ids],
-            self._servo_range_rad[ids],
-        )
-        ctrl = np.stack([s.data.ctrl for s in sims])
-        self.sims[0].idx.write_servo_ctrl(ctrl, setpoints)
-        ok = self.backend.step(ids, ctrl)
-        for row, i in enumerate(ids):
-            self._pending[i] = _Pending(targets[row], setpoints[row], bool(ok[row]))
 
     def _add_info(
         self, vector_infos: dict[str, Any], env_info: dict[str, Any], env_num: int
     ) -> dict[str, Any]:
         """gymnasium's ``VectorEnv._add_info`` with the same result (keys, order, dtypes,
         masks), without allocating a throw-away mask array per key and world (gymnasium's
-        ``dict.get`` default): that was 13 % of the batched step's Python time (cProfile,
-        K = 8 grasp worlds)."""
+        ``dict.get`` default)."""
         n = self.num_envs
         for key, value in env_info.items():
             if key == "final_obs" or isinstance(value, dict):
@@ -268,24 +175,6 @@ class BatchedVectorEnv(SyncVectorEnv):
             raise ValueError("invalid actions: NaN, inf or non-numeric (allowed finite values)")
         return a
 
-    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        """Step all K worlds; returns batched ``(obs, reward, terminated, truncated, info)``.
-
-        Args:
-            actions: shape (K, 3), finite; clipped to [-1, 1] per world as in the single env.
-        """
-        a = self._check_actions(actions)
-        if self._task is not None:
-            return self._step_batched_task(a)
-        resetting = np.flatnonzero(self._autoreset_envs)
-        try:
-            self._batched_physics(a)
-            result = super().step(a)
-        finally:
-            self._pending = [None] * self.num_envs
-        self.backend.models_changed(resetting)
-        return result
-
     def reset(
         self,
         *,
@@ -306,54 +195,17 @@ class BatchedVectorEnv(SyncVectorEnv):
     def _world_was_reset(self, i: int) -> None:
         self._setpoints[i] = self.sims[i].setpoint_rad
         self._ctrl[i] = self.sims[i].data.ctrl
-        if self._task is not None:
-            self._task.copy_world(i, self.worlds[i].task)  # type: ignore[attr-defined]
-            self._elapsed[i] = 0
+        self.task.copy_world(i, self.worlds[i].task)
+        self._elapsed[i] = 0
 
-    # --- task_code="batched" --------------------------------------------------------------
-    def _physics_for_task(
-        self, ids: np.ndarray, a: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, BatchState]:
-        """Step worlds ``ids``; returns their set-points, which diverged, and the state."""
-        targets = servo_targets(a, self._servo_range_rad[ids])
-        setpoints = rate_limited_setpoints(
-            self._setpoints[ids], targets, self._max_servo_step[ids], self._servo_range_rad[ids]
-        )
-        ctrl = self._ctrl[ids]
-        self.sims[0].idx.write_servo_ctrl(ctrl, setpoints)
-        self._ctrl[ids] = ctrl
-        ok = self.backend.step(ids, ctrl)
-        state = self.backend.batch_state()
-        unstable = ~ok
-        if self.backend_name == "cpu":
-            task = self._task
-            assert task is not None
-            # A world whose batched step raised a MuJoCo warning is re-stepped serially from
-            # its state before the step: the single env's divergence handling, exactly.
-            for row in np.flatnonzero(~ok):
-                i = int(ids[row])
-                sim = self.sims[i]
-                self.backend.restore(i)
-                sim.setpoint_rad = self._setpoints[i].copy()
-                unstable[row] = self._serial_steps[i](targets[row])
-                setpoints[row] = sim.setpoint_rad
-                state.set_world(i, sim.data)
-                self.serial_fallbacks += 1
-            if task.sensor_overflow(ids, state):
-                # More robot contacts than sensor slots: read the contact lists this step.
-                self.sensor_overflows += 1
-                for row in np.flatnonzero(ok):
-                    self.backend.write_back(int(ids[row]))
-                state = BatchState.from_datas([s.data for s in self.sims])
-                state.sensordata = None
-        self._setpoints[ids] = setpoints
-        return setpoints, unstable, state
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Step all K worlds; returns batched ``(obs, reward, terminated, truncated, info)``.
 
-    def _step_batched_task(
-        self, actions: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
-        task = self._task
-        assert task is not None
+        Args:
+            actions: shape (K, 3), finite; clipped to [-1, 1] per world as in the single env.
+        """
+        actions = self._check_actions(actions)
+        task = self.task
         k = self.num_envs
         obs = np.zeros((k, *self.single_observation_space.shape), dtype=np.float32)
         rewards = np.zeros(k)
@@ -364,13 +216,13 @@ class BatchedVectorEnv(SyncVectorEnv):
         ids = np.flatnonzero(~self._autoreset_envs)
         if ids.size:
             a = np.minimum(np.maximum(np.asarray(actions[ids], dtype=np.float64), -1.0), 1.0)
-            setpoints, unstable, state = self._physics_for_task(ids, a)
-            release = task.releasing(ids[~unstable], state.time)
-            for i in release:
-                release_support(self.sims[i].data, self.worlds[i].objects)  # type: ignore[attr-defined]
-            if release.size:
-                self.backend.upload(release, ("eq_active", "mocap_pos"))
-            o, r, te, step_info = task.step(ids, state, a, setpoints, unstable, release)
+            setpoints, unstable, state = self._physics(ids, a)
+            changed = task.scene_changes(ids[~unstable], state.time)
+            for i in changed:
+                task.apply_scene_change(self.sims[i].model, self.sims[i].data)
+            if changed.size:
+                self.backend.upload(changed, task.SCENE_FIELDS)
+            o, r, te, step_info = task.step(ids, state, a, setpoints, unstable, changed)
             # gymnasium's TimeLimit, which wraps each single env
             self._elapsed[ids] += 1
             tr = unstable.copy()
@@ -395,6 +247,73 @@ class BatchedVectorEnv(SyncVectorEnv):
         self.backend.models_changed(resetting)
         self._autoreset_envs = np.logical_or(terminated, truncated)
         return (obs, rewards, terminated, truncated, infos)
+
+    def _physics(self, ids: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray, BatchState]:
+        """Step worlds ``ids``; returns their set-points, which diverged, and the state."""
+        # The arithmetic of RollingDiskEnv.step and Simulation.step before mj_step, for all
+        # worlds at once (elementwise, so the same bits).
+        targets = servo_targets(a, self._servo_range_rad[ids])
+        setpoints = rate_limited_setpoints(
+            self._setpoints[ids], targets, self._max_servo_step[ids], self._servo_range_rad[ids]
+        )
+        ctrl = self._ctrl[ids]
+        self.sims[0].idx.write_servo_ctrl(ctrl, setpoints)
+        self._ctrl[ids] = ctrl
+        ok = self.backend.step(ids, ctrl)
+        state = self.backend.batch_state()
+        unstable = ~ok
+        if self.backend.exact_fallback:
+            # A world whose batched step raised a MuJoCo warning is re-stepped serially from
+            # its state before the step: the single env's divergence handling, exactly.
+            for row in np.flatnonzero(~ok):
+                i = int(ids[row])
+                sim = self.sims[i]
+                self.backend.restore(i)
+                sim.setpoint_rad = self._setpoints[i].copy()
+                unstable[row] = sim.step(targets[row])
+                setpoints[row] = sim.setpoint_rad
+                state.set_world(i, sim.data)
+                self.serial_fallbacks += 1
+            if self.task.sensor_overflow(ids, state):
+                # More robot contacts than sensor slots: read the contact lists this step.
+                self.sensor_overflows += 1
+                for row in np.flatnonzero(ok):
+                    self.backend.write_back(int(ids[row]))
+                state = BatchState.from_datas([s.data for s in self.sims])
+                state.sensordata = None
+        self._setpoints[ids] = setpoints
+        return setpoints, unstable, state
+
+    # --- the worlds' single environments ----------------------------------------------------
+    def sync_world(self, i: int) -> RollingDiskEnv:
+        """Bring world ``i``'s single environment up to date (its ``MjData``, servo set-points
+        and task state) and return it (unwrapped). Read-only use: the backend keeps its own
+        copy of the state; to change a world, use :meth:`set_world_state`."""
+        world = self.worlds[i]
+        if self._elapsed[i] > 0:  # stepped since its reset: the backend has the state
+            self.backend.write_back(i)
+            world.sim.setpoint_rad = self._setpoints[i].copy()
+            world.task.copy_world(0, self.task, i)
+        return world
+
+    def get_world_state(self, i: int) -> dict[str, Any]:
+        """World ``i``'s episode state (as :meth:`RollingDiskEnv.get_episode_state`, plus its
+        step count), for :meth:`set_world_state`."""
+        state = self.sync_world(i).get_episode_state()
+        return state | {"elapsed_steps": int(self._elapsed[i])}
+
+    def set_world_state(self, i: int, state: dict[str, Any]) -> None:
+        """Continue, in world ``i``, the episode captured by :meth:`get_world_state` or by a
+        single environment's ``get_episode_state`` (with ``elapsed_steps``, the time limit's
+        step count, 0 if absent). The world's model must have the same layout."""
+        world = self.worlds[i]
+        world.set_episode_state(state)
+        self._setpoints[i] = world.sim.setpoint_rad
+        self._ctrl[i] = world.sim.data.ctrl
+        self.task.copy_world(i, world.task)
+        self._elapsed[i] = int(state.get("elapsed_steps", 0))
+        self._autoreset_envs[i] = False
+        self.backend.models_changed([i])
 
     def render(self) -> None:
         raise NotImplementedError(
@@ -429,19 +348,10 @@ def _with_contact_sensors(hook: Callable[[Any], None] | None) -> Callable[[Any],
 
 
 def _is_grasp_entry_point(env_id: str) -> bool:
-    """False only when ``env_id``'s registered entry point is a class other than a GraspEnv.
-
-    Unregistered ids return True so that ``gym.make`` raises its own, clearer error.
-    """
+    """Whether ``env_id``'s registered entry point is a GraspEnv class (a factory function's
+    grasp env then reads the contact lists instead of sensors: correct, slower)."""
     try:
         creator = gym.envs.registration.load_env_creator(gym.spec(env_id).entry_point)
     except gym.error.Error:
-        return True
-    return not isinstance(creator, type) or issubclass(creator, GraspEnv)
-
-
-def _no_batched_task(env_id: str) -> NotImplementedError:
-    return NotImplementedError(
-        f"task_code='batched' for {env_id}: the vectorised task code exists for the grasp "
-        "task only (SECR-Grasp-v0, CCECR-Grasp-v0); use task_code='per_world'"
-    )
+        return False  # gym.make raises its own, clearer error
+    return isinstance(creator, type) and issubclass(creator, GraspEnv)

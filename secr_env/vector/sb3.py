@@ -97,7 +97,10 @@ class SB3BatchedVecEnv(VecEnv):
         self.venv.close()
 
     def _targets(self, indices: VecEnvIndices) -> list[gym.Env]:
-        return [self.venv.envs[i] for i in self._get_indices(indices)]
+        ids = list(self._get_indices(indices))
+        for i in ids:
+            self.venv.sync_world(i)  # the backend holds the state between steps
+        return [self.venv.envs[i] for i in ids]
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         return [e.get_wrapper_attr(attr_name) for e in self._targets(indices)]
