@@ -372,3 +372,15 @@ def test_three_point_rejects_collinear_first_middle_last() -> None:
     with pytest.raises(ValueError, match="collinear"):
         fit_circle(pts, method="three_point")
     assert fit_circle(pts).mean_deviation > 1e-3
+
+
+def test_fitting_reexports_every_public_name_from_its_home_module():
+    import importlib
+
+    from secr_env.analysis import fitting
+
+    for name in fitting.__all__:
+        obj = getattr(fitting, name)
+        home = importlib.import_module(obj.__module__)
+        assert home.__name__ != fitting.__name__, name
+        assert getattr(home, name) is obj and name in home.__all__, name

@@ -1,4 +1,5 @@
-"""Shape validation pipeline (secr_env.analysis.validate / figures): physics, report, files, CLI."""
+"""Shape validation pipeline (secr_env.analysis.validate and the modules behind it): physics,
+report, schema, files, figures, CLI."""
 
 from __future__ import annotations
 
@@ -6,13 +7,19 @@ import argparse
 import functools
 import json
 import math
+import re
 import subprocess
 import sys
 
+import jsonschema
 import numpy as np
 import pytest
 
-from secr_env.analysis import validate as va
+from secr_env.analysis import validate, validate_cli
+from secr_env.analysis.case_grid import run_all_cases
+from secr_env.analysis.pipeline import run_validation
+from secr_env.analysis.report import _trend, write_report
+from secr_env.analysis.schema import check_report, load_schema, validate_against_schema
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 # Material-law runs: a 10 s hold keeps each case around a second; frames that need longer (the
@@ -24,7 +31,7 @@ MATERIAL_SETTLE_S = 10.0
 @functools.cache
 def _report(variant, stiffness="material", contraction="none", plane=0.0, n_frames=2):
     settle = 30.0 if stiffness == "uniform" else MATERIAL_SETTLE_S
-    return va.run_validation(
+    return run_validation(
         variant,
         plane_angle_deg=plane,
         contraction=contraction,
@@ -83,7 +90,7 @@ def test_uniform_secr_is_a_log_spiral_with_the_rolling_disk_growth_rate():
      ([2, 2.1, 1.9, 2, 2.05, 2], "flat"), ([0, 0.001, 0, 0, 0.002, 0.004], "flat")],
 )  # fmt: skip
 def test_trend_direction(profile, direction):
-    t = va._trend(np.arange(6) * 25.0, np.asarray(profile, dtype=float))
+    t = _trend(np.arange(6) * 25.0, np.asarray(profile, dtype=float))
     assert t["direction"] == direction
     assert (t["slope_mm_per_100mm"] > 0) == (direction == "increasing") or direction == "flat"
 
@@ -118,7 +125,7 @@ MATERIAL_CASES = [
 def test_material_law_report_is_finite_and_consistent(variant, contraction, plane):
     r = _report(variant, "material", contraction, plane)
     assert r["case"]["gravity"] is True  # auto: the paper's SOFA runs had gravity
-    assert va.validate_against_schema(r, va.load_schema()) == []
+    assert validate_against_schema(r, load_schema()) == []
     for path, x in _walk_numbers(r):
         assert math.isfinite(x), path
     n = r["robot"]["n_disks"]
@@ -191,20 +198,16 @@ def test_full_contraction_shortens_more_than_half():
 
 def test_report_json_matches_schema_and_figures_are_pngs(tmp_path):
     report = _report("ccecr", "material", "half", 45.0)
-    written = va.write_report(report, tmp_path / "out", figures=True)
+    written = write_report(report, tmp_path / "out", figures=True)
     names = [p.name for p in written]
     assert names == ["report.json", "bending.png", "axis_curves.png", "deviation.png"]
     loaded = json.loads((tmp_path / "out" / "report.json").read_text())
     assert loaded == json.loads(json.dumps(report))
-    schema = va.load_schema()
-    assert va.validate_against_schema(loaded, schema) == []
-    try:
-        import jsonschema
-    except ImportError:  # not a dependency: the built-in checker above is the test then
-        jsonschema = None
-    if jsonschema is not None:
-        jsonschema.Draft202012Validator.check_schema(schema)
-        jsonschema.validate(loaded, schema)
+    schema = load_schema()
+    assert validate_against_schema(loaded, schema) == []
+    # Plain draft 2020-12 agrees (the check only adds finite numbers and int integers).
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.validate(loaded, schema)
     for p in written[1:]:
         data = p.read_bytes()
         assert len(data) > 1000 and data.startswith(PNG_SIGNATURE)
@@ -215,27 +218,66 @@ def test_report_json_matches_schema_and_figures_are_pngs(tmp_path):
 @pytest.mark.parametrize(
     ("mutate", "match"),
     [
-        (lambda r: r.pop("averages"), "missing required key 'averages'"),
-        (lambda r: r["frames"][0]["fit"].update(mean_deviation_mm=-1.0), "minimum"),
-        (lambda r: r["frames"][0].update(settled="yes"), "expected boolean"),
-        (lambda r: r["averages"].update(max_deviation_mm=float("nan")), "non-finite"),
-        (lambda r: r["case"].update(contraction="quarter"), "not one of"),
-        (lambda r: r["frames"][0]["centers_m"].__setitem__(0, [0.0, 1.0]), "minItems"),
+        (lambda r: r.pop("averages"), r"\$: 'averages' is a required property \(required\)"),
+        (
+            lambda r: r["frames"][0]["fit"].update(mean_deviation_mm=-1.0),
+            r"\$\.frames\[0\]\.fit\.mean_deviation_mm: -1\.0 is less than the minimum of 0",
+        ),
+        (
+            lambda r: r["frames"][0].update(settled="yes"),
+            r"\$\.frames\[0\]\.settled: 'yes' is not of type 'boolean'",
+        ),
+        (
+            lambda r: r["averages"].update(max_deviation_mm=float("nan")),
+            r"\$\.averages\.max_deviation_mm: non-finite number nan",
+        ),
+        (
+            lambda r: r["frames"][0]["fit"]["deviation_mm"].__setitem__(1, float("inf")),
+            r"\$\.frames\[0\]\.fit\.deviation_mm\[1\]: non-finite number inf",
+        ),
+        (
+            lambda r: r["case"].update(contraction="quarter"),
+            r"\$\.case\.contraction: 'quarter' is not one of \['none', 'half', 'full'\]",
+        ),
+        (
+            lambda r: r["frames"][0]["centers_m"].__setitem__(0, [0.0, 1.0]),
+            r"\$\.frames\[0\]\.centers_m\[0\]: .* \(minItems\)",
+        ),
+        (
+            lambda r: r["robot"].update(n_disks=float(r["robot"]["n_disks"])),
+            r"\$\.robot\.n_disks: \d+\.0 is not of type 'integer'",
+        ),
     ],
 )
 def test_invalid_report_is_rejected_before_writing(tmp_path, mutate, match):
     report = json.loads(json.dumps(_report("secr", "uniform", n_frames=3)))
     mutate(report)
     with pytest.raises(ValueError, match=match):
-        va.write_report(report, tmp_path)
+        write_report(report, tmp_path)
     assert not (tmp_path / "report.json").exists()
-    if match == "non-finite":
-        return  # JSON has no NaN; jsonschema (Python floats) would accept it, the checker doesn't
-    try:
-        import jsonschema
-    except ImportError:
-        return
-    assert not jsonschema.Draft202012Validator(va.load_schema()).is_valid(report)
+    with pytest.raises(ValueError, match=match):
+        check_report(report)
+    assert any(re.match(match, e) for e in validate_against_schema(report, load_schema()))
+    if "non-finite" in match or "integer" in match:
+        return  # plain draft 2020-12 accepts NaN and inf (Python floats) and 1.0 as an integer
+    assert not jsonschema.Draft202012Validator(load_schema()).is_valid(report)
+
+
+def test_schema_check_lists_every_violation_and_refuses_a_bad_schema():
+    report = json.loads(json.dumps(_report("secr", "uniform", n_frames=3)))
+    for f in report["frames"]:
+        f["settled"] = "yes"
+        f["index"] += 0.5
+    errors = validate_against_schema(report, load_schema())
+    assert len(errors) == 2 * len(report["frames"])
+    with pytest.raises(ValueError, match=r"\$\.frames\[2\]\.index: 2\.5 is not of type 'integer'"):
+        check_report(report)
+    # A sub-schema with the $defs it refers to, and a path prefix for the messages.
+    defs = load_schema()["$defs"]
+    errors = validate_against_schema([[1.0, 2.0]], defs["points3"], "x", defs)
+    assert errors == ["x[0]: [1.0, 2.0] is too short (minItems)"]
+    with pytest.raises(ValueError, match="invalid JSON Schema"):
+        validate_against_schema({}, {"type": 3})
 
 
 def test_failed_write_leaves_no_partial_file_and_keeps_the_old_one(tmp_path):
@@ -244,20 +286,20 @@ def test_failed_write_leaves_no_partial_file_and_keeps_the_old_one(tmp_path):
     bad = json.loads(json.dumps(good))
     bad["params"]["unencodable"] = object()
     with pytest.raises(TypeError):
-        va.write_report(bad, tmp_path)
+        write_report(bad, tmp_path)
     assert list(tmp_path.iterdir()) == []  # neither report.json nor a temporary file
     # A later failure leaves the previous complete report untouched.
-    va.write_report(good, tmp_path)
+    write_report(good, tmp_path)
     before = (tmp_path / "report.json").read_bytes()
     with pytest.raises(TypeError):
-        va.write_report(bad, tmp_path)
+        write_report(bad, tmp_path)
     assert (tmp_path / "report.json").read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.json"]
     # An output "directory" that is a file cannot be written at all.
     blocker = tmp_path / "blocker"
     blocker.write_text("x")
     with pytest.raises(OSError):
-        va.write_report(good, blocker / "sub")
+        write_report(good, blocker / "sub")
     assert blocker.read_text() == "x"
 
 
@@ -265,6 +307,7 @@ def test_validation_does_not_import_matplotlib_until_figures_are_asked_for():
     code = (
         "import sys; sys.modules['matplotlib'] = None\n"  # any matplotlib import would fail
         "from secr_env.analysis import validate as va\n"
+        "assert 'jsonschema' not in sys.modules\n"  # imported by the first report check
         "r = va.run_validation('ccecr', stiffness='uniform', n_frames=1, settle_s=2.0)\n"
         "va.check_report(r)\n"
         "print('ok', len(r['frames']))\n"
@@ -297,7 +340,7 @@ def test_failed_figure_write_leaves_no_partial_png(tmp_path, monkeypatch):
 
 def _parser():
     parser = argparse.ArgumentParser(prog="secr-env")
-    va.add_validate_parser(parser.add_subparsers(dest="command", required=True))
+    validate.add_validate_parser(parser.add_subparsers(dest="command", required=True))
     return parser
 
 
@@ -307,7 +350,7 @@ def test_cli_validate_writes_report_and_figures_and_prints_table(tmp_path, capsy
         "validate --variant ccecr --stiffness uniform --frames 2 --plane-angle 30 --out".split()
         + [str(out)]
     )
-    assert args.func is va._cmd_validate
+    assert args.func is validate_cli._cmd_validate
     assert args.func(args) == 0
     text = capsys.readouterr().out
     assert "ccecr-none-30deg" in text and "radius mm" in text and "2/2 frames settled" in text
@@ -325,7 +368,7 @@ def test_cli_needs_a_variant_or_all(tmp_path):
 
 
 def test_run_all_cases_writes_cases_and_markdown_summary(tmp_path):
-    summary = va.run_all_cases(
+    summary = run_all_cases(
         tmp_path,
         variants=["ccecr"],
         contractions=["none"],
@@ -341,6 +384,28 @@ def test_run_all_cases_writes_cases_and_markdown_summary(tmp_path):
     for case in summary["cases"]:
         assert case["error"] is None and case["mean_deviation_mm"] < 0.1
         assert (tmp_path / case["case"] / "report.json").is_file()
+
+
+def test_validate_reexports_the_public_names_of_the_pipeline_modules():
+    import importlib
+
+    homes = {
+        "case_grid": ["run_all_cases"],
+        "cases": [
+            "CASE_CONTRACTIONS", "CASE_PLANES_DEG", "CASE_VARIANTS", "CONTRACTIONS",
+            "STIFFNESS_LAWS", "VARIANTS", "case_name",
+        ],
+        "pipeline": ["run_validation"],
+        "report": ["write_report"],
+        "schema": ["SCHEMA_VERSION", "check_report", "load_schema", "validate_against_schema"],
+        "tables": ["format_frame_table", "format_summary_markdown"],
+        "validate_cli": ["add_validate_parser"],
+    }  # fmt: skip
+    assert sorted(validate.__all__) == sorted(n for names in homes.values() for n in names)
+    for module, names in homes.items():
+        home = importlib.import_module(f"secr_env.analysis.{module}")
+        for name in names:
+            assert getattr(validate, name) is getattr(home, name), name
 
 
 # ----------------------------------------------------------------------------------------------
@@ -373,10 +438,10 @@ def test_run_all_cases_writes_cases_and_markdown_summary(tmp_path):
 def test_bad_input_raises_value_error_naming_the_argument(kwargs, match):
     args = {"variant": "secr", **kwargs}
     with pytest.raises(ValueError, match=match):
-        va.run_validation(args.pop("variant"), **args)
+        run_validation(args.pop("variant"), **args)
 
 
 def test_bad_grid_raises_before_running(tmp_path):
     with pytest.raises(ValueError, match="contractions"):
-        va.run_all_cases(tmp_path, contractions=["none", "most"])
+        run_all_cases(tmp_path, contractions=["none", "most"])
     assert list(tmp_path.iterdir()) == []

@@ -1,1 +1,2 @@
-"""Analysis tools: backbone shape fitting, deviation metrics, batched-backend agreement."""
+"""Analysis tools: backbone shape fitting (:mod:`.fitting`), the shape-validation pipeline
+(:mod:`.validate`), batched-backend agreement (:mod:`.backend_agreement`)."""
