@@ -164,7 +164,12 @@ def _scripted_from_info(info: dict, rng: np.random.Generator, variant: str) -> n
 BATCHED_CASES = [
     ("SECR-Grasp-v0", {"grasp_time_s": 1.5, "hold_time_s": 1.0, "max_episode_steps": 150}, 300),
     ("SECR-Grasp-v0", {"observation": "object", "max_episode_steps": 60}, 130),
-    ("CCECR-Grasp-v0", {"grasp_time_s": 1.5, "hold_time_s": 1.0, "w_control": 0.5}, 200),
+    (
+        "CCECR-Grasp-v0",
+        {"grasp_time_s": 1.5, "hold_time_s": 1.0, "w_control": 0.5, "w_reach": 0.1}
+        | {"w_wrap": 0.2, "w_motion": 0.1, "w_effort": 0.1},  # every dense term
+        200,
+    ),
 ]
 
 

@@ -44,7 +44,9 @@ class GraspEnv(RollingDiskEnv):
     ``observation="full"`` (default): the robot state of :class:`~secr_env.envs.reach.BendEnv`,
     then: object position (m) and quaternion, object linear velocity (m/s), object half extents
     (m), object type (one-hot, 4), number of robot-object contacts (/ 20), total normal contact
-    force (N), phase (0 grasp, 1 hold) and the fraction of the episode elapsed.
+    force (N), the arm's gap to the object (m) and its wrap angle around it (rad), phase (0
+    grasp, 1 hold) and the fraction of the episode elapsed. ``observation_layout`` names every
+    index.
 
     ``observation="object"`` (12 values): the object's position at reset (m), half extents (m)
     and type (one-hot, 4), the phase and the fraction of the episode elapsed; nothing that the
@@ -52,10 +54,20 @@ class GraspEnv(RollingDiskEnv):
     object (open loop, like the scripted grasps).
 
     ## Rewards
-    ``contact = w_contact * min(contacts, 20) / 20`` (wrap the object);
-    ``drop = -w_drop * displacement / 0.03 m`` after release (displacement = distance of the
-    object from where it was released);
-    ``held = w_held`` per step while held after release; ``control`` as in BendEnv.
+    The terms lead from reaching to wrapping to holding; each is in ``info`` as
+    ``reward_<name>`` and they sum to the reward (weights ``w_<name>``, default in brackets):
+
+    * ``reach = -w_reach * min(gap / 0.05 m, 1)`` [0]: ``gap`` is the smallest distance from a
+      disk's rim to the object's bounding box (``info["arm_gap"]``, m), 0 when touching.
+    * ``contact = w_contact * min(contacts, 20) / 20`` [0.1]: robot-object contacts.
+    * ``wrap = w_wrap * min(angle / pi, 1)`` [0]: the angle about the object's centre, in the
+      bending plane, spanned by the disks within 5 mm of its box (``info["wrap_angle"]``, rad).
+    * ``drop = -w_drop * displacement / 0.03 m`` [1] after release (displacement = distance of
+      the object from where it was released).
+    * ``motion = -w_motion * min(object speed / 0.1 m/s, 1)`` [0]: keep the object still.
+    * ``held = w_held`` [1] per step while held after release.
+    * ``effort = -w_effort * sum(tendon tensions) / (3 * max tension)`` [0]: tendon effort.
+    * ``control`` [0.01] as in BendEnv.
 
     ## Episode
     250 steps (5 s). Success (``info["is_success"]``): after release the object has stayed held
@@ -75,6 +87,10 @@ class GraspEnv(RollingDiskEnv):
         w_drop: float = 1.0,
         w_held: float = 1.0,
         w_control: float = 0.01,
+        w_reach: float = 0.0,
+        w_wrap: float = 0.0,
+        w_motion: float = 0.0,
+        w_effort: float = 0.0,
         robot: dict[str, Any] | None = None,
         observation: str = "full",
         **kwargs: Any,
@@ -84,7 +100,16 @@ class GraspEnv(RollingDiskEnv):
         self.observation_mode = observation
         for name, v in (("grasp_time_s", grasp_time_s), ("hold_time_s", hold_time_s)):
             check_real(name, v, 0.0, math.inf, hi_open=True, unit="s")
-        self._set_weights(contact=w_contact, drop=w_drop, held=w_held, control=w_control)
+        self._set_weights(
+            reach=w_reach,
+            contact=w_contact,
+            wrap=w_wrap,
+            drop=w_drop,
+            motion=w_motion,
+            held=w_held,
+            effort=w_effort,
+            control=w_control,
+        )
         self.object_choice = object
         self.randomize = bool(randomize)
         self.grasp_time_s, self.hold_time_s = float(grasp_time_s), float(hold_time_s)

@@ -22,6 +22,7 @@ but do not collide, so the arm can wrap freely.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -225,7 +226,14 @@ MAX_CONTACTS = 20
 #: Values of the grasp task's ``observation`` argument.
 OBSERVATIONS = ("full", "object")
 #: Reward terms, in the order they are summed.
-REWARD_TERMS = ("contact", "drop", "held", "control")
+REWARD_TERMS = ("reach", "contact", "wrap", "drop", "motion", "held", "effort", "control")
+# Scales of the dense terms: the gap (m) at which reach saturates, the wrap angle (rad) that
+# counts as a full wrap, the object speed (m/s) at which motion saturates.
+REACH_SCALE_M = 0.05
+FULL_WRAP_RAD = math.pi
+MOTION_SCALE_M_S = 0.1
+# A disk within this gap (m) of the object's box counts towards the wrap angle.
+WRAP_GAP_M = 0.005
 
 
 def grasp_layout(observation: str) -> ObservationLayout:
@@ -246,6 +254,8 @@ def grasp_layout(observation: str) -> ObservationLayout:
             one_hot,
             field("contacts", 0.0, 1.0, 1),
             field("contact_force_n", 0.0, 1000.0, 1),
+            field("arm_gap_m", 0.0, 1.0, 1),
+            field("wrap_angle_rad", 0.0, 2.0 * math.pi, 1),
             *clock,
         )
     )
@@ -264,7 +274,7 @@ class GraspTask(Task):
         nominal: each object's nominal centre, m, world frame (``GRASP_DESIGNS``).
     """
 
-    REWARD_TERMS = ("contact", "drop", "held", "control")
+    REWARD_TERMS = REWARD_TERMS
     WORLD_FIELDS = (
         *Task.WORLD_FIELDS,
         "active",
@@ -312,6 +322,9 @@ class GraspTask(Task):
         self._obj_body = np.array([h.body for h in handles])
         self._obj_geom = np.array([h.geom for h in handles])
         self._obj_qvel = np.array([h.qvel for h in handles])
+        self._disk_body = idx.disk_body
+        self._disk_radius = model.geom_size[model.body_geomadr[idx.disk_body], 0].copy()
+        self._max_tension = idx.params.max_tendon_tension_n()
         self._robot_geoms = np.zeros(model.ngeom, dtype=bool)
         for b in range(model.nbody):
             if model.body(b).name.startswith("disk_"):
@@ -380,10 +393,49 @@ class GraspTask(Task):
 
     # --- terms, observation, info ----------------------------------------------------------
     def _measure(self, ids: np.ndarray, s: BatchState) -> dict[str, Any]:
-        pos = s.xpos[ids, self._obj_body[self.active[ids]]]
+        body = self._obj_body[self.active[ids]]
+        pos = s.xpos[ids, body]
         n, force, other = self._contacts(ids, s)
         moved = np.where(self.released[ids], distance_m(pos, self.release_pos[ids]), 0.0)
-        return {"pos": pos, "n": n, "force": force, "other": other, "moved": moved}
+        gap, wrap = self._arm_geometry(ids, s, pos, s.xquat[ids, body])
+        return {
+            "pos": pos,
+            "n": n,
+            "force": force,
+            "other": other,
+            "moved": moved,
+            "gap": gap,
+            "wrap": wrap,
+        }
+
+    def _arm_geometry(
+        self, ids: np.ndarray, s: BatchState, pos: np.ndarray, quat: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Per world: the gap (m) between the arm and the object, and the wrap angle (rad).
+
+        The gap is the smallest distance from a disk's rim (its centre less its radius) to the
+        object's bounding box, 0 when touching. The wrap angle is the angle, about the object's
+        centre in the bending plane (world x-z), that the disks within :data:`WRAP_GAP_M` of
+        the box span: 0 for one touching disk, pi when the arm cups half the object.
+        """
+        centres = s.xpos[ids][:, self._disk_body]  # (n, N, 3)
+        rot = _quat_to_mat(quat)  # (n, 3, 3), body to world
+        local = np.einsum("nji,nkj->nki", rot, centres - pos[:, None, :])
+        outside = np.maximum(np.abs(local) - self.half_extents[ids][:, None, :], 0.0)
+        rim = np.sqrt(np.sum(outside * outside, axis=-1)) - self._disk_radius
+        gap = np.maximum(rim.min(axis=1), 0.0)
+        rel = centres - pos[:, None, :]
+        angle = np.arctan2(rel[..., 2], rel[..., 0])  # (n, N), in the x-z plane
+        near = rim <= WRAP_GAP_M
+        # Angles relative to the first near disk's, unwrapped along the arm (its disks are a
+        # chain, so consecutive near disks are less than pi apart).
+        steps = np.diff(angle, axis=1)
+        steps = (steps + math.pi) % (2.0 * math.pi) - math.pi
+        along = np.concatenate([np.zeros((len(ids), 1)), np.cumsum(steps, axis=1)], axis=1)
+        lo = np.where(near, along, np.inf).min(axis=1)
+        hi = np.where(near, along, -np.inf).max(axis=1)
+        wrap = np.where(near.any(axis=1), hi - lo, 0.0)
+        return gap, np.minimum(wrap, 2.0 * math.pi)
 
     def _terms(
         self, ids: np.ndarray, s: BatchState, m: dict[str, Any], unstable: np.ndarray
@@ -396,12 +448,23 @@ class GraspTask(Task):
         held = released & ~other & (moved < HELD_MAX_DISPLACEMENT_M)
         lost = released & (other | (moved >= HELD_MAX_DISPLACEMENT_M))
         self.held[ids[released & ~held & ~unstable]] = False
+        vel = np.take_along_axis(s.qvel[ids], self._obj_qvel_cols(ids), axis=1)
+        speed = np.sqrt(np.sum(vel * vel, axis=-1))
+        tension = self.idx.tensions_from_forces(s.actuator_force[ids])
         terms = {
+            "reach": -w["reach"] * np.minimum(m["gap"] / REACH_SCALE_M, 1.0),
             "contact": w["contact"] * np.minimum(m["n"], MAX_CONTACTS) / MAX_CONTACTS,
+            "wrap": w["wrap"] * np.minimum(m["wrap"] / FULL_WRAP_RAD, 1.0),
             "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
+            "motion": -w["motion"] * np.minimum(speed / MOTION_SCALE_M_S, 1.0),
             "held": w["held"] * held.astype(float),
+            "effort": -w["effort"] * np.sum(tension, axis=1) / (3.0 * self._max_tension),
         }
         return terms, released & self.held[ids], lost
+
+    def _obj_qvel_cols(self, ids: np.ndarray) -> np.ndarray:
+        """qvel addresses of each world's object's linear velocity, (n, 3)."""
+        return self._obj_qvel[self.active[ids]][:, None] + np.arange(3)
 
     def _task_info(self, ids: np.ndarray, s: BatchState, m: dict[str, Any]) -> dict[str, Any]:
         released = self.released[ids]
@@ -414,6 +477,8 @@ class GraspTask(Task):
             "contact_force": m["force"],
             "object_drop": np.where(released, np.maximum(0.0, self.release_z[ids] - z), 0.0),
             "object_displacement": m["moved"],
+            "arm_gap": m["gap"],
+            "wrap_angle": m["wrap"],
         }
 
     def _task_obs(self, ids: np.ndarray, s: BatchState, m: dict[str, Any]) -> list[np.ndarray]:
@@ -426,15 +491,16 @@ class GraspTask(Task):
         if self.observation_mode == "object":
             return [self.start_pos[ids], self.half_extents[ids], one_hot, released, frac]
         body = self._obj_body[active]
-        qv = self._obj_qvel[active][:, None] + np.arange(3)
         return [
             s.xpos[ids, body],
             s.xquat[ids, body],
-            np.take_along_axis(s.qvel[ids], qv, axis=1),
+            np.take_along_axis(s.qvel[ids], self._obj_qvel_cols(ids), axis=1),
             self.half_extents[ids],
             one_hot,
             np.minimum(m["n"], MAX_CONTACTS) / MAX_CONTACTS,
             m["force"],
+            m["gap"],
+            m["wrap"],
             released,
             frac,
         ]
@@ -491,3 +557,16 @@ class GraspTask(Task):
             force = force + np.where(j < n, np.abs(rows[m, adr + 4 * j + 1]), 0.0)
         other = rows[m, self._sensor_any[active]].astype(np.int64) > n
         return n, force, other
+
+
+def _quat_to_mat(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of unit quaternions ``q`` (n, 4), MuJoCo's (w, x, y, z)."""
+    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
+    )

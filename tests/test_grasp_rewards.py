@@ -1,0 +1,119 @@
+"""The grasp task's dense reward terms and their geometry, against direct formulas."""
+
+import math
+from types import SimpleNamespace
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import secr_env  # noqa: F401
+from secr_env.policies.scripted import GraspPolicy
+from secr_env.tasks.grasp import FULL_WRAP_RAD, REACH_SCALE_M, REWARD_TERMS, WRAP_GAP_M
+
+DENSE = {"w_reach": 1.0, "w_wrap": 1.0, "w_motion": 1.0, "w_effort": 1.0}
+
+
+@pytest.fixture(scope="module")
+def box_env():
+    env = gym.make("SECR-Grasp-v0", object="box", randomize=False, **DENSE)
+    yield env
+    env.close()
+
+
+def test_arm_gap_of_the_straight_arm_is_the_point_to_box_distance(box_env):
+    """At reset the arm hangs straight beside the unrotated box: the gap is, over the disks,
+    the smallest distance from a disk centre to the box less the disk's radius (written out
+    per axis here, not with the task's array code)."""
+    _, info = box_env.reset(seed=0)
+    u = box_env.unwrapped
+    h = u.objects["box"]
+    half = u.model.geom_aabb[h.geom, 3:]
+    centre = u.data.xpos[h.body]
+    assert np.allclose(u.data.xquat[h.body], [1, 0, 0, 0])
+    gaps = []
+    for body in u.idx.disk_body:
+        c = u.data.xpos[body]
+        radius = u.model.geom_size[u.model.body_geomadr[body], 0]
+        d = [max(abs(c[i] - centre[i]) - half[i], 0.0) for i in range(3)]
+        gaps.append(math.sqrt(sum(x * x for x in d)) - radius)
+    expected = max(min(gaps), 0.0)
+    assert expected > 0.005  # the arm starts clear of the object
+    assert info["arm_gap"] == pytest.approx(expected, abs=1e-12)
+    assert info["wrap_angle"] == 0.0  # no disk near the box
+
+
+def _synthetic_state(angles_rad: np.ndarray, radius_m: float, centre: np.ndarray):
+    """Disk centres on a circle of ``radius_m`` about ``centre`` in the x-z plane."""
+    pts = centre + radius_m * np.stack(
+        [np.cos(angles_rad), np.zeros_like(angles_rad), np.sin(angles_rad)], axis=1
+    )
+    return pts
+
+
+@pytest.mark.parametrize("start_deg", [-60.0, 150.0])  # the second crosses atan2's +-pi cut
+def test_wrap_angle_is_the_span_of_the_near_disks(box_env, start_deg):
+    """Disks on a circle around the object: the wrap angle is the angle between the first
+    and the last disk within 5 mm of its box, across the +-pi cut of atan2 too."""
+    box_env.reset(seed=0)
+    u = box_env.unwrapped
+    task = u.task
+    ids = np.zeros(1, dtype=int)
+    n = len(u.idx.disk_body)
+    centre = np.array([0.06, 0.0, 0.40])
+    task.half_extents[0] = [0.01, 0.05, 0.01]  # a thin bar along y: the box is nearly a point
+    step = math.radians(20.0)
+    angles = math.radians(start_deg) + step * np.arange(n)
+    radii = u.model.geom_size[u.model.body_geomadr[u.idx.disk_body], 0]
+    # The first disks' centres 12 mm + their radius from the bar's axis: their rims lie
+    # between 2.1 mm inside (diagonals) and 2 mm outside (along x or z) its box; the rest
+    # 60 mm + radius away.
+    xpos = np.zeros((1, u.model.nbody, 3))
+    near = 6
+    for k in range(n):
+        dist = radii[k] + (0.012 if k < near else 0.06)
+        xpos[0, u.idx.disk_body[k]] = _synthetic_state(angles[k : k + 1], dist, centre)[0]
+    s = SimpleNamespace(xpos=xpos)
+    gap, wrap = task._arm_geometry(ids, s, centre[None], np.array([[1.0, 0, 0, 0]]))
+    assert wrap[0] == pytest.approx((near - 1) * step, abs=1e-9)
+    assert 0.0 <= gap[0] <= WRAP_GAP_M
+    task.half_extents[0] = u.model.geom_aabb[u.objects["box"].geom, 3:]
+
+
+def test_dense_terms_along_the_scripted_grasp(box_env):
+    """Along the scripted box grasp: reach is -min(gap / 0.05 m, 1) and nearly 0 at contact
+    (under 1 mm: the gap measures a disk as the sphere of its radius, not as its cylinder);
+    wrap is min(angle / pi, 1) and positive while wrapped; motion and effort are penalties in
+    [-1, 0]; the terms sum to the reward."""
+    _, info = box_env.reset(seed=1)
+    policy = GraspPolicy.for_object("box", "secr")
+    touched = wrapped = False
+    for _ in range(250):
+        _, reward, terminated, truncated, info = box_env.step(policy.action_at(info["time"]))
+        terms = {k: info[f"reward_{k}"] for k in REWARD_TERMS}
+        assert reward == pytest.approx(sum(terms.values()), abs=1e-12)
+        assert terms["reach"] == pytest.approx(-min(info["arm_gap"] / REACH_SCALE_M, 1.0))
+        assert terms["wrap"] == pytest.approx(min(info["wrap_angle"] / FULL_WRAP_RAD, 1.0))
+        assert -1.0 <= terms["motion"] <= 0.0 and -1.0 <= terms["effort"] <= 0.0
+        if info["contacts"] > 0:
+            touched = True
+            assert info["arm_gap"] < 1e-3 and terms["reach"] > -0.02
+        wrapped = wrapped or info["wrap_angle"] > math.pi / 2
+        if terminated or truncated:
+            break
+    assert touched and wrapped and info["is_success"]
+
+
+def test_dense_terms_default_to_off():
+    env = gym.make("SECR-Grasp-v0")
+    _, info = env.reset(seed=0)
+    _, _, _, _, info = env.step(np.zeros(3, dtype=np.float32))
+    for name in ("reach", "wrap", "motion", "effort"):
+        assert info[f"reward_{name}"] == 0.0
+    assert info["arm_gap"] > 0.0  # measured even when not rewarded
+    env.close()
+
+
+def test_negative_dense_weight_is_rejected():
+    with pytest.raises(ValueError, match="w_wrap"):
+        gym.make("SECR-Grasp-v0", w_wrap=-1.0)
