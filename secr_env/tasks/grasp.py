@@ -419,12 +419,11 @@ class GraspTask(Task):
         the box span: 0 for one touching disk, pi when the arm cups half the object.
         """
         centres = s.xpos[ids][:, self._disk_body]  # (n, N, 3)
-        rot = _quat_to_mat(quat)  # (n, 3, 3), body to world
-        local = np.einsum("nji,nkj->nki", rot, centres - pos[:, None, :])
+        rel = centres - pos[:, None, :]
+        local = rel @ _quat_to_mat(quat)  # in the object's frame: R^T (c - p) per disk
         outside = np.maximum(np.abs(local) - self.half_extents[ids][:, None, :], 0.0)
         rim = np.sqrt(np.sum(outside * outside, axis=-1)) - self._disk_radius
         gap = np.maximum(rim.min(axis=1), 0.0)
-        rel = centres - pos[:, None, :]
         angle = np.arctan2(rel[..., 2], rel[..., 0])  # (n, N), in the x-z plane
         near = rim <= WRAP_GAP_M
         # Angles relative to the first near disk's, unwrapped along the arm (its disks are a
@@ -562,11 +561,14 @@ class GraspTask(Task):
 def _quat_to_mat(q: np.ndarray) -> np.ndarray:
     """Rotation matrices (n, 3, 3) of unit quaternions ``q`` (n, 4), MuJoCo's (w, x, y, z)."""
     w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        axis=1,
-    )
+    r = np.empty((len(q), 3, 3))
+    r[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    r[:, 0, 1] = 2 * (x * y - w * z)
+    r[:, 0, 2] = 2 * (x * z + w * y)
+    r[:, 1, 0] = 2 * (x * y + w * z)
+    r[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    r[:, 1, 2] = 2 * (y * z - w * x)
+    r[:, 2, 0] = 2 * (x * z - w * y)
+    r[:, 2, 1] = 2 * (y * z + w * x)
+    r[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return r
