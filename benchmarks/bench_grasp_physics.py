@@ -47,7 +47,7 @@ def _rate(env_id: str, robot: dict, noise: float, episodes: int) -> float:
             rng = np.random.default_rng([12345, seed])
             t0 = time.process_time()
             for _ in range(250):  # no early stop: every variant steps the same count
-                a = pol.act(u.data.time)
+                a = pol.action_at(u.data.time)
                 if noise:
                     a = np.clip(a + rng.normal(0.0, noise, 3), -1, 1).astype(np.float32)
                 env.step(a)

@@ -80,7 +80,7 @@ def grasp_once(overrides: dict[str, Any]) -> float:
     steps, t0 = 0, time.thread_time()
     done = False
     while not done:
-        _, _, term, trunc, _ = env.step(script.act(u.data.time))
+        _, _, term, trunc, _ = env.step(script.action_at(u.data.time))
         steps += 1
         done = term or trunc
     cpu = time.thread_time() - t0
@@ -122,7 +122,7 @@ def grasp_outcomes(overrides: dict[str, Any], seeds: int) -> dict[str, int]:
             env.reset(seed=s)
             done, info = False, {}
             while not done:
-                _, _, term, trunc, info = env.step(script.act(env.unwrapped.data.time))
+                _, _, term, trunc, info = env.step(script.action_at(env.unwrapped.data.time))
                 done = term or trunc
             wins += bool(info["is_success"])
         out[obj] = wins

@@ -4,9 +4,11 @@ For ``--env ID`` this runs ``--episodes`` episodes (seeds ``--seed .. --seed + N
 from the training seeds) with each policy and prints the success rate (95 % Wilson interval),
 the mean return and, for Bend, the median final tip error:
 
-* ``random``: uniform random actions (seeded);
-* ``scripted``: the scripted grasp (Grasp ids only, one tuned policy per object);
+* ``random``: uniform random actions (seeded once per setting);
+* ``scripted``: the scripted grasp (Grasp ids only, the tuned policy of each episode's object);
 * ``trained``: ``--model PATH`` (VecNormalize statistics next to it are applied, frozen).
+
+Every policy runs in the same loop, :func:`secr_env.policies.run_episode`.
 
 Run: ``PYTHONPATH=. python benchmarks/compare_policies.py --env SECR-Bend-v0 --model
 runs/SECR-Bend-v0_ppo_s0/best_model.zip --episodes 100 --seed 1000``; for the grasp, per
@@ -19,23 +21,26 @@ from __future__ import annotations
 import argparse
 import json
 
-import gymnasium as gym
 import numpy as np
 
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
-from secr_env.policies import GraspPolicy
-from secr_env.tasks.grasp import robot_family
-from secr_env.training.evaluation import wilson_interval
+from secr_env.policies import Policy, RandomPolicy, TunedGraspPolicy, run_episode
+from secr_env.policies.rollout import make_env
+from secr_env.training.evaluation import load_policy, wilson_interval
 
 
-def _trained_actor(model_path: str, env_id: str):
-    """``(obs, env) -> action`` of an SB3 checkpoint (.zip), a policy file (.npz) or
-    ``shipped`` (the policy the package ships for ``env_id``)."""
-    from secr_env.training.evaluation import load_policy
-
-    act = load_policy(model_path, env_id).act
-    return lambda obs, env: act(obs)
+def make_policy(policy: str, env, seed: int, model: str | None, env_id: str) -> Policy:
+    """The policy named ``policy`` (random, scripted or trained) for ``env``."""
+    if policy == "random":
+        return RandomPolicy(seed)
+    if policy == "scripted":
+        return TunedGraspPolicy.for_env(env)
+    if policy == "trained":
+        if model is None:
+            raise ValueError("policy 'trained' needs --model")
+        return load_policy(model, env_id)
+    raise ValueError(f"invalid policy={policy!r}: allowed ['random', 'scripted', 'trained']")
 
 
 def run(
@@ -46,30 +51,16 @@ def run(
     model: str | None,
     env_kwargs: dict | None = None,
 ) -> dict:
-    env = gym.make(env_id, **(env_kwargs or {}))
-    rng = np.random.default_rng(seed)
-    actor = _trained_actor(model, env_id) if policy == "trained" else None
+    env = make_env(env_id, **(env_kwargs or {}))
+    actor = make_policy(policy, env, seed, model, env_id)
     successes, returns, tip_errors = [], [], []
     for i in range(episodes):
-        obs, info = env.reset(seed=seed + i)
-        if policy == "scripted":
-            variant = robot_family(env.unwrapped.params.k)
-            script = GraspPolicy.for_object(info["object"], variant)
-        done, ret = False, 0.0
-        while not done:
-            if policy == "random":
-                a = rng.uniform(-1, 1, 3).astype(np.float32)
-            elif policy == "scripted":
-                a = script.act(env.unwrapped.data.time)
-            else:
-                a = actor(obs, env)
-            obs, r, term, trunc, info = env.step(a)
-            ret += r
-            done = term or trunc
-        successes.append(bool(info["is_success"]))
-        returns.append(ret)
-        if "tip_error" in info:
-            tip_errors.append(info["tip_error"])
+        r = run_episode(env, actor, seed=seed + i)
+        successes.append(r.success)
+        returns.append(r.episode_return)
+        if "tip_error" in r.info:
+            tip_errors.append(r.info["tip_error"])
+    env.close()
     k = sum(successes)
     lo, hi = wilson_interval(k, episodes)
     out = {

@@ -67,22 +67,21 @@ def run_cell(
     env = gym.make(env_id, object=obj, **env_kwargs)
     u = env.unwrapped
     variant = robot_family(u.params.k)
+    options = None
     if offset is not None:
         axis, d = offset
-        nominal = dict(u._nominal)
-        pos = np.array(nominal[obj])
-        pos["xyz".index(axis)] += d
-        nominal[obj] = tuple(pos)
-        u._nominal = nominal
+        off = np.zeros(3)
+        off["xyz".index(axis)] = d
+        options = {"object_offset_m": off}
     script = GraspPolicy.for_object(obj, variant)
     held, at_limit, contact_steps = 0, 0, 0
     f6 = np.zeros(6)
     for i in range(episodes):
         rng = np.random.default_rng([NOISE_SEED, seed + i])
-        env.reset(seed=seed + i)
+        env.reset(seed=seed + i, options=options)
         done, info = False, {}
         while not done:
-            a = script.act(u.data.time)
+            a = script.action_at(u.data.time)
             if noise > 0.0:
                 a = np.clip(a + rng.normal(0.0, noise, 3), -1.0, 1.0).astype(np.float32)
             _, _, term, trunc, info = env.step(a)

@@ -1,4 +1,11 @@
-"""Command line: ``secr-env model|...``."""
+"""Command line: ``secr-env model|demo|validate|train|evaluate|export``.
+
+Every command follows one error convention: a user error (a bad argument or value, a missing or
+invalid file, a missing optional dependency) is one line ``secr-env: error: MESSAGE`` on stderr
+and exit status 2, reported before any long work starts. :class:`ArgumentParser` prints that
+line for argparse's own errors (in every sub-command and in ``train.py``) and
+:func:`run_command` for the :data:`USER_ERRORS` a command raises.
+"""
 
 from __future__ import annotations
 
@@ -7,10 +14,48 @@ import json
 import sys
 import typing
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn, Protocol
 
 from secr_env.model.params import PRESETS, RobotParams
-from secr_env.sim.warnings import install_mujoco_warning_handler
+
+#: The program name in every error line, whichever parser or entry point reports it.
+PROG = "secr-env"
+#: Exceptions a command raises for a user error (reported as one line, exit status 2).
+USER_ERRORS: tuple[type[Exception], ...] = (
+    ValueError,
+    FileNotFoundError,
+    NotImplementedError,
+    ImportError,
+)
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """An ``argparse.ArgumentParser`` whose :meth:`error` prints the one line
+    ``secr-env: error: MESSAGE`` on stderr and exits with status 2.
+
+    Sub-parsers made by :meth:`add_subparsers` are of this class too, so a sub-command's error
+    has the same prefix (not ``secr-env train: error:``).
+    """
+
+    def error(self, message: str) -> NoReturn:
+        """Report a user error: one line on stderr, exit status 2."""
+        self.exit(2, f"{PROG}: error: {' '.join(str(message).splitlines())}\n")
+
+
+class SubParsers(Protocol):
+    """What ``ArgumentParser.add_subparsers()`` returns, as the ``add_*_parser`` functions use
+    it."""
+
+    def add_parser(self, name: str, **kwargs: Any) -> argparse.ArgumentParser: ...
+
+
+def run_command(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    """Run ``args.func(args)`` and return its exit status; a :data:`USER_ERRORS` exception
+    becomes ``parser.error(message)`` (one line on stderr, exit status 2)."""
+    try:
+        return int(args.func(args))
+    except USER_ERRORS as exc:
+        parser.error(str(exc))
 
 
 def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
@@ -87,8 +132,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="secr-env", description=__doc__)
+def build_parser() -> ArgumentParser:
+    """The ``secr-env`` parser with every sub-command (``args.func`` runs the command)."""
+    parser = ArgumentParser(
+        prog=PROG,
+        description=__doc__.splitlines()[0],
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
     m = sub.add_parser("model", help="generate a robot scene as MJCF and print its summary")
@@ -107,7 +156,9 @@ def build_parser() -> argparse.ArgumentParser:
     from secr_env.demo import DEMOS
     from secr_env.tasks.grasp import OBJECTS
 
-    d = sub.add_parser("demo", help="run a scripted episode, write a video and print metrics")
+    d = sub.add_parser(
+        "demo", help="run a demo episode (scripted or the shipped policy), print its metrics"
+    )
     d.add_argument("demo", choices=DEMOS)
     d.add_argument("--variant", choices=["secr", "ccecr"], default="secr")
     d.add_argument("--object", choices=OBJECTS, default="cylinder", help="grasp demo object")
@@ -139,14 +190,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """``secr-env``: the command's exit status (a user error exits with status 2, see the
+    module docstring)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
-    install_mujoco_warning_handler()
-    try:
-        return int(args.func(args))
-    except ValueError as exc:
-        print(f"secr-env: error: {exc}", file=sys.stderr)
-        return 2
+    return run_command(parser, parser.parse_args(argv))
 
 
 if __name__ == "__main__":

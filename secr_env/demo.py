@@ -1,4 +1,5 @@
-"""Scripted demonstration episodes: run a policy, record a video, report metrics."""
+"""Demonstration episodes: run a scripted or the shipped trained policy, record a video,
+report metrics."""
 
 from __future__ import annotations
 
@@ -12,7 +13,16 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from secr_env._io import atomic_path, write_text_atomic
+from secr_env._checks import check_int
+from secr_env._io import write_text_atomic
+from secr_env.policies.base import Policy
+from secr_env.policies.rollout import (
+    Transition,
+    check_video_backend,
+    make_env,
+    run_episode,
+    video_writer,
+)
 from secr_env.policies.scripted import (
     ContractBendPolicy,
     CurlPolicy,
@@ -68,7 +78,7 @@ def make_demo(
         policy = UncurlPolicy()
     else:
         policy = ContractBendPolicy()
-    env = gym.make(env_id, **kwargs)
+    env = make_env(env_id, **kwargs)
     return env, policy, steps
 
 
@@ -104,17 +114,23 @@ def run_demo(
 
     ``policy``: ``"scripted"`` (open-loop command profile) or ``"trained"`` (the policy shipped
     with the package for the demo's env id, see :mod:`secr_env.policies.trained`; only the
-    SECR grasp has one).
+    SECR grasp has one). Both run in :func:`secr_env.policies.run_episode`. ``video`` needs
+    imageio and, without a display, ``MUJOCO_GL=egl`` (checked before the episode starts).
     Returns the metrics: success, final length (m), tip position (m), robot-object contacts,
     total bend (deg), simulated and wall time (s), steps and frames written.
     """
     if policy not in POLICY_KINDS:
         raise ValueError(f"invalid policy={policy!r}: allowed {list(POLICY_KINDS)}")
+    env_id = demo_env_id(demo, variant)
+    if video is not None:
+        check_int("width", width, 1)
+        check_int("height", height, 1)
+        check_video_backend(video)
     actor = None
     if policy == "trained":
         from secr_env.policies.trained import load_shipped
 
-        actor = load_shipped(demo_env_id(demo, variant))
+        actor = load_shipped(env_id)
     env, script, steps = make_demo(
         demo,
         variant,
@@ -125,65 +141,48 @@ def run_demo(
         camera=camera,
         env_kwargs=actor.metadata.get("env_kwargs") if actor is not None else None,
     )
+    runner: Policy = actor if actor is not None else script
     u = env.unwrapped
     t0 = time.perf_counter()
-    obs, _ = env.reset(seed=seed)
-    frames = 0
-    info: dict[str, Any] = {}
     with contextlib.ExitStack() as stack:
-        writer = (
-            stack.enter_context(_video_writer(video, u.metadata["render_fps"])) if video else None
-        )
-        bar = stack.enter_context(_progress(steps, f"{demo} ({variant})", enabled=progress))
-        for _ in range(steps):
-            action = actor.act(obs) if actor is not None else script.act(u.data.time)
-            obs, _, terminated, truncated, info = env.step(action)
-            if writer is not None:
-                writer.append_data(env.render())
-                frames += 1
-            bar.update(1)
-            if terminated or truncated:
-                break
-    total_bend = float(np.degrees(np.abs(u.idx.rolling_angles(u.data).sum(axis=0)).max()))
-    metrics = {
-        "demo": demo,
-        "variant": variant,
-        "object": obj if demo == "grasp" else None,
-        "policy": policy,
-        "seed": seed,
-        "success": _success(demo, env, info, total_bend),
-        "final_length_m": float(info["length"]),
-        "tip_pos_m": [float(x) for x in info["tip_pos"]],
-        "total_bend_deg": total_bend,
-        "contacts": int(info.get("contacts", u.data.ncon)),
-        "sim_time_s": float(u.data.time),
-        "steps": int(round(u.data.time / u.sim.control_dt)),
-        "sim_unstable": bool(info["sim_unstable"]),
-        "wall_time_s": time.perf_counter() - t0,
-        "video": str(video) if video else None,
-        "frames": frames,
-    }
-    env.close()
+        stack.callback(env.close)
+        with contextlib.ExitStack() as recording:
+            writer = (
+                recording.enter_context(video_writer(video, u.metadata["render_fps"]))
+                if video
+                else None
+            )
+            bar = recording.enter_context(_progress(steps, f"{demo} ({variant})", enabled=progress))
+
+            def on_step(_: Transition) -> None:
+                if writer is not None:
+                    writer.append_data(env.render())
+                bar.update(1)
+
+            result = run_episode(env, runner, seed=seed, on_step=on_step, max_steps=steps)
+        info = result.info
+        total_bend = float(np.degrees(np.abs(u.idx.rolling_angles(u.data).sum(axis=0)).max()))
+        metrics = {
+            "demo": demo,
+            "variant": variant,
+            "object": obj if demo == "grasp" else None,
+            "policy": policy,
+            "seed": seed,
+            "success": _success(demo, env, info, total_bend),
+            "final_length_m": float(info["length"]),
+            "tip_pos_m": [float(x) for x in info["tip_pos"]],
+            "total_bend_deg": total_bend,
+            "contacts": int(info.get("contacts", u.data.ncon)),
+            "sim_time_s": float(u.data.time),
+            "steps": int(round(u.data.time / u.sim.control_dt)),
+            "sim_unstable": bool(info["sim_unstable"]),
+            "wall_time_s": time.perf_counter() - t0,
+            "video": str(video) if video else None,
+            "frames": result.length if writer is not None else 0,
+        }
     if json_path:
         write_text_atomic(json_path, json.dumps(metrics, indent=2) + "\n")
     return metrics
-
-
-@contextlib.contextmanager
-def _video_writer(path: str | Path, fps: int) -> Iterator[Any]:
-    """imageio MP4 writer onto a temporary file, renamed over ``path`` on success."""
-    try:
-        import imageio.v2 as imageio
-    except ImportError as exc:  # pragma: no cover - depends on the install
-        raise ImportError("video output needs imageio: pip install 'secr-env[video]'") from exc
-    with atomic_path(path) as tmp:
-        writer = imageio.get_writer(
-            str(tmp), format="FFMPEG", fps=fps, codec="libx264", macro_block_size=16
-        )
-        try:
-            yield writer
-        finally:
-            writer.close()
 
 
 @contextlib.contextmanager

@@ -65,6 +65,7 @@ def test_bad_value_exits_with_clear_error(tmp_path):
         cwd=tmp_path,
     )
     assert r.returncode == 2
+    assert r.stderr.startswith("secr-env: error: ") and len(r.stderr.splitlines()) == 1
     assert "k=1.5" in r.stderr and "allowed" in r.stderr
     assert not out.exists()
     assert not (Path(tmp_path) / "MUJOCO_LOG.TXT").exists()
@@ -77,3 +78,105 @@ def test_top_level_help_lists_every_command():
     assert out.returncode == 0, out.stderr
     for cmd in ("model", "demo", "validate", "train", "evaluate", "export"):
         assert cmd in out.stdout
+
+
+# --- one error convention: ``secr-env: error: MESSAGE``, one line on stderr, exit status 2 ------
+def _error_line(capsys, argv: list[str]) -> str:
+    """Run ``secr-env ARGV`` in-process; assert it failed as a user error; return the line."""
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    captured = capsys.readouterr()
+    assert captured.err.endswith("\n") and len(captured.err.splitlines()) == 1, captured.err
+    assert captured.err.startswith("secr-env: error: "), captured.err
+    return captured.err.rstrip("\n")
+
+
+@pytest.mark.parametrize(
+    ("argv", "line"),
+    [
+        (  # argparse's own wording of the choices varies between Python versions
+            ["model", "--variant", "octopus"],
+            "secr-env: error: argument --variant: invalid choice: 'octopus' ...",
+        ),
+        (
+            ["model", "--set", "n_disks=ten"],
+            "secr-env: error: invalid value for n_disks: 'ten' is not a <class 'int'>",
+        ),
+        (["demo", "dance"], "secr-env: error: argument demo: invalid choice: 'dance' ..."),
+        (
+            ["demo", "curl", "--video", "x.mp4", "--width", "0"],
+            "secr-env: error: invalid width=0: allowed an integer >= 1",
+        ),
+        (
+            ["demo", "grasp", "--variant", "ccecr", "--policy", "trained"],
+            "secr-env: error: invalid env_id='CCECR-Grasp-v0': a shipped policy exists for "
+            "['SECR-Grasp-v0']",
+        ),
+        (["evaluate"], "secr-env: error: give the model once, as MODEL or --model MODEL"),
+        (
+            ["evaluate", "shipped", "--env", "SECR-Grasp-v0", "--episodes", "0"],
+            "secr-env: error: invalid episodes=0: allowed an integer >= 1",
+        ),
+        (
+            ["evaluate", "shipped", "--env", "SECR-Grasp-v0", "--env-kwargs", "[1]"],
+            "secr-env: error: argument --env-kwargs: must be a JSON object",
+        ),
+        (
+            ["export", "m.zip", "m.npz", "--test-episodes", "-1"],
+            "secr-env: error: invalid test_episodes=-1: allowed an integer >= 0",
+        ),
+        (
+            ["export", "m.zip", "m.npz"],
+            "secr-env: error: no --env given and no config.json next to the model",
+        ),
+    ],
+)
+def test_user_errors_are_one_line_with_exit_status_2(capsys, tmp_path, monkeypatch, argv, line):
+    monkeypatch.chdir(tmp_path)
+    got = _error_line(capsys, argv)
+    if line.endswith(" ..."):
+        assert got.startswith(line[: -len(" ...")]), got
+    else:
+        assert got == line
+    assert not list(tmp_path.iterdir())  # nothing was written
+
+
+def test_errors_from_files_and_envs_are_one_line(capsys, tmp_path):
+    missing = tmp_path / "missing.npz"
+    argv = ["evaluate", str(missing), "--env", "SECR-Bend-v0"]
+    assert _error_line(capsys, argv) == f"secr-env: error: no policy file at {missing}"
+    argv = ["evaluate", "shipped", "--env", "SECR-Grasp-v0", "--env-kwargs", '{"colour": 1}']
+    line = _error_line(capsys, argv)
+    assert line.startswith("secr-env: error: invalid env_kwargs for SECR-Grasp-v0: ")
+    assert "colour" in line
+    line = _error_line(capsys, ["validate", "--out", str(tmp_path / "v")])
+    assert "variant" in line
+
+
+def test_video_without_a_rendering_backend_is_a_user_error(capsys, tmp_path, monkeypatch):
+    """MuJoCo reads MUJOCO_GL when it is imported, so the command cannot set it; it says so
+    before the episode starts."""
+    monkeypatch.setenv("MUJOCO_GL", "disable")
+    video = tmp_path / "v.mp4"
+    for argv in (
+        ["demo", "curl", "--video", str(video)],
+        ["evaluate", "shipped", "--env", "SECR-Grasp-v0", "--video", str(video)],
+    ):
+        line = _error_line(capsys, argv)
+        assert line.startswith(f"secr-env: error: invalid video='{video}': rendering is off")
+        assert "MUJOCO_GL=egl" in line
+    assert not list(tmp_path.iterdir())
+
+
+def test_model_command_leaves_no_mujoco_log(tmp_path):
+    """The MuJoCo warning handler is installed by the simulation layer only; compiling a scene
+    (``model``, no simulation) writes no MUJOCO_LOG.TXT either."""
+    r = subprocess.run(
+        [sys.executable, "-m", "secr_env.cli", "model", "--variant", "ccecr", "-o", "s.xml"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.xml"]

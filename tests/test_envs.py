@@ -202,7 +202,7 @@ def test_multiccd_false_gives_one_contact_per_convex_pair():
         u, pol = env.unwrapped, GraspPolicy.for_object("box", "secr")
         worst = 0
         for _ in range(160):
-            env.step(pol.act(u.data.time))
+            env.step(pol.action_at(u.data.time))
             pairs = collections.Counter(tuple(c.geom) for c in u.data.contact[: u.data.ncon])
             worst = max(worst, max(pairs.values(), default=0))
         most[multiccd] = worst

@@ -5,16 +5,18 @@ import numpy as np
 import pytest
 
 import secr_env  # noqa: F401
-from secr_env.policies import ContractBendPolicy, CurlPolicy, GraspPolicy, UncurlPolicy
+from secr_env.policies import (
+    ContractBendPolicy,
+    CurlPolicy,
+    GraspPolicy,
+    UncurlPolicy,
+    run_episode,
+)
 from secr_env.tasks.grasp import MASS_RANGE, OBJECTS
 
 
-def _episode(env, policy):
-    done, info = False, {}
-    while not done:
-        _, _, term, trunc, info = env.step(policy.act(env.unwrapped.data.time))
-        done = term or trunc
-    return info
+def _episode(env, policy, seed):
+    return run_episode(env, policy, seed=seed).info
 
 
 @pytest.mark.parametrize("obj", OBJECTS)
@@ -22,8 +24,7 @@ def test_scripted_grasp_holds_every_object(obj):
     # Two fixed seeds, each object; held-out rates over 100 seeds: docs/grasp-physics.md.
     env = gym.make("SECR-Grasp-v0", object=obj)
     for seed in (2, 3):
-        env.reset(seed=seed)
-        info = _episode(env, GraspPolicy.for_object(obj))
+        info = _episode(env, GraspPolicy.for_object(obj), seed)
         assert info["is_success"], (obj, seed, info["object_drop"])
         assert info["released"] and info["object_displacement"] < 0.03
         assert info["time"] == pytest.approx(5.0)
@@ -38,11 +39,11 @@ def test_an_object_thrown_upwards_is_not_held():
     script = GraspPolicy.for_object("box")
     info: dict = {}
     while not info.get("released"):
-        _, _, term, trunc, info = env.step(script.act(u.data.time))
+        _, _, term, trunc, info = env.step(script.action_at(u.data.time))
     h = u.objects[u.active]
     u.data.qvel[h.qvel : h.qvel + 3] = [0.0, 0.0, 5.0]  # m/s, upwards
     for _ in range(10):
-        _, reward, term, trunc, info = env.step(script.act(u.data.time))
+        _, reward, term, trunc, info = env.step(script.action_at(u.data.time))
         if term:
             break
     assert term and not info["is_success"]
@@ -78,7 +79,7 @@ def test_parked_objects_stay_parked_and_touch_nothing(obj):
     parked_geoms = {h.geom for h in parked}
     pol = GraspPolicy.for_object(obj, "secr")
     for _ in range(250):
-        env.step(pol.act(u.data.time))
+        env.step(pol.action_at(u.data.time))
         touching = {int(g) for c in u.data.contact[: u.data.ncon] for g in c.geom}
         assert not touching & parked_geoms
     for h in parked:
@@ -119,11 +120,11 @@ def test_grasp_pickle_round_trip_after_release():
     e.reset(seed=4)
     pol = GraspPolicy.for_object("duster")
     for _ in range(160):  # past the release at 3 s
-        e.step(pol.act(e.data.time))
+        e.step(pol.action_at(e.data.time))
     assert e.released
     clone = pickle.loads(pickle.dumps(e))
     for _ in range(20):
-        a = pol.act(e.data.time)
+        a = pol.action_at(e.data.time)
         o1, r1, *_ = e.step(a)
         o2, r2, *_ = clone.step(a)
         assert o1.tobytes() == o2.tobytes() and r1 == r2
@@ -133,27 +134,24 @@ def test_grasp_pickle_round_trip_after_release():
 def test_curl_uncurl_and_contract_bend_policies(variant):
     min_curl = 360.0 if variant == "SECR" else 180.0
     env = gym.make(f"{variant}-Bend-v0", max_episode_steps=150)
-    env.reset(seed=0)
-    _episode(env, CurlPolicy())
+    _episode(env, CurlPolicy(), 0)
     u = env.unwrapped
     assert np.degrees(u.idx.rolling_angles(u.data)[:, -1].sum()) >= min_curl
     # Material law: the tip closes before the base.
     env.reset(seed=0)
     theta_mid = None
     for _ in range(40):  # 0.8 s into a 2 s ramp
-        env.step(CurlPolicy().act(u.data.time))
+        env.step(CurlPolicy().action_at(u.data.time))
     theta_mid = u.idx.rolling_angles(u.data)[:, -1]
     assert theta_mid[-1] > 2 * theta_mid[0]
 
     env = gym.make(f"{variant}-Bend-v0", max_episode_steps=200)
-    env.reset(seed=0)
-    _episode(env, UncurlPolicy())
+    _episode(env, UncurlPolicy(), 0)
     u = env.unwrapped
     assert np.degrees(np.abs(u.idx.rolling_angles(u.data)).sum()) < 10.0
 
     env = gym.make(f"{variant}-Contract-v0", max_episode_steps=200)
-    env.reset(seed=0)
-    info = _episode(env, ContractBendPolicy())
+    info = _episode(env, ContractBendPolicy(), 0)
     u = env.unwrapped
     p = u.params
     assert p.length_m() - info["length"] > 0.5 * sum(

@@ -24,7 +24,7 @@ def _scripted(env, obj: str, variant: str, seed: int, noise: float, steps: int |
     rng = np.random.default_rng([NOISE_SEED, seed])
     info: dict = {}
     for _ in range(steps or 10**9):
-        a = pol.act(u.data.time)
+        a = pol.action_at(u.data.time)
         if noise > 0.0:
             a = np.clip(a + rng.normal(0.0, noise, 3), -1.0, 1.0).astype(np.float32)
         _, _, term, trunc, info = env.step(a)
@@ -79,16 +79,16 @@ def test_clamped_wrapped_object_does_not_creep_under_noise(env_id, obj):
     env.reset(seed=0)
     pol = GraspPolicy.for_object(obj, variant)
     for _ in range(125):
-        env.step(pol.act(u.data.time))
+        env.step(pol.action_at(u.data.time))
     quiet = 0
     for _ in range(50):
-        quiet += env.step(pol.act(u.data.time))[4]["contacts"] > 0
+        quiet += env.step(pol.action_at(u.data.time))[4]["contacts"] > 0
     body = u.objects[obj].body
     start = u.data.xpos[body].copy()
     rng = np.random.default_rng([NOISE_SEED, 0])
     touching = 0
     for _ in range(500):
-        a = pol.act(u.data.time)
+        a = pol.action_at(u.data.time)
         a[0] = np.clip(a[0] + rng.normal(0.0, 0.1), -1.0, 1.0)
         _, _, term, trunc, info = env.step(a)
         assert not (term or trunc) and not info["sim_unstable"]

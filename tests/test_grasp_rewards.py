@@ -117,3 +117,25 @@ def test_dense_terms_default_to_off():
 def test_negative_dense_weight_is_rejected():
     with pytest.raises(ValueError, match="w_wrap"):
         gym.make("SECR-Grasp-v0", w_wrap=-1.0)
+
+
+def test_reset_options_place_the_object():
+    """``object_offset_m`` moves the start pose by exactly the offset (randomisation off);
+    ``object`` picks the episode's object; bad options are clear errors."""
+    env = gym.make("SECR-Grasp-v0", randomize=False)
+    u = env.unwrapped
+    env.reset(seed=0, options={"object": "mouse"})
+    base = u.task.start_pos[0].copy()
+    assert u.active == "mouse"
+    _, info = env.reset(seed=0, options={"object": "mouse", "object_offset_m": [0, 0.01, 0]})
+    np.testing.assert_allclose(u.task.start_pos[0] - base, [0.0, 0.01, 0.0], atol=1e-15)
+    np.testing.assert_allclose(info["object_pos"], base + [0.0, 0.01, 0.0], atol=1e-12)
+    for bad, match in (
+        ({"object": "cup"}, "object='cup'"),
+        ({"object_offset_m": [0, 0.2, 0]}, "object_offset_m"),
+        ({"object_offset_m": [0, np.nan, 0]}, "object_offset_m"),
+        ({"target": 1}, "invalid reset option"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            env.reset(seed=0, options=bad)
+    env.close()

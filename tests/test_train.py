@@ -232,3 +232,48 @@ def test_tensorboard_logs_are_written(tmp_path):
     result = train(cfg)
     events = list((result.run_dir / "tensorboard").rglob("events.out.tfevents.*"))
     assert events and events[0].stat().st_size > 0
+
+
+# --- user errors: one line ``secr-env: error: ...``, exit status 2, before any work ----------
+def test_train_py_reports_user_errors_in_one_line(tmp_path: Path):
+    """``python train.py`` uses the ``secr-env`` error convention, and checks the values before
+    it builds anything (no run directory appears)."""
+    cases = [
+        (["--algo", "a2c"], "secr-env: error: argument --algo: invalid choice: 'a2c'"),
+        (["--n-envs", "0"], "secr-env: error: invalid n_envs=0: allowed an integer >= 1"),
+        (["--env-kwargs", '{"colour": 1}'], "secr-env: error: invalid env_kwargs for SECR-Bend-v0"),
+    ]
+    for extra, prefix in cases:
+        cmd = _train_cmd(tmp_path, "--timesteps", "64", *extra)
+        proc = subprocess.run(cmd, env=_env(), capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 2, proc.stderr
+        assert len(proc.stderr.splitlines()) == 1 and proc.stderr.startswith(prefix), proc.stderr
+        assert not (tmp_path / "logs").exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "line"),
+    [
+        (["--env", "Nope-v0"], "secr-env: error: invalid env='Nope-v0': allowed a registered"),
+        (["--timesteps", "0"], "secr-env: error: invalid timesteps=0: allowed an integer >= 1"),
+        (
+            ["--pretrain-scripted", "2"],
+            "secr-env: error: invalid pretrain_episodes=2 for env='SECR-Bend-v0': the scripted "
+            "warm start exists for Grasp ids only (allowed 0)",
+        ),
+        (
+            ["--resume", "missing.zip"],
+            "secr-env: error: no checkpoint at missing.zip",
+        ),
+    ],
+)
+def test_train_command_reports_user_errors_in_one_line(tmp_path, monkeypatch, capsys, argv, line):
+    from secr_env.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        main(["train", "--env", ENV, "--log-dir", "logs", "--no-progress", *argv])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and err.startswith(line), err
+    assert not (tmp_path / "logs").exists()

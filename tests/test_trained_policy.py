@@ -118,15 +118,54 @@ def test_export_matches_sb3_predict(tmp_path, algo):
     env = gym.make("SECR-Bend-v0")
     raw, _ = env.reset(seed=3)
     venv.training = False
+    from secr_env.policies import Policy
+    from secr_env.training.evaluation import SB3Policy
+
+    sb3 = SB3Policy(model, venv)
+    assert isinstance(sb3, Policy)
     for _ in range(10):
         expected = model.predict(venv.normalize_obs(raw[None]), deterministic=True)[0][0]
         np.testing.assert_allclose(actor.act(raw), expected, atol=1e-5)
+        np.testing.assert_array_equal(sb3.act(raw, {}), expected)
+        assert sb3.act(raw, {}).dtype == np.float32 and sb3.act(raw, {}).shape == (3,)
         raw, *_ = env.step(expected)
     with pytest.raises(ValueError, match=".npz"):
         export_policy(tmp_path / "m.zip", tmp_path / "m.zip")
 
 
 # --- the shipped grasp policy ---------------------------------------------------------------
+def test_shipped_grasp_policy_gives_the_actions_it_always_gave():
+    """The shipped file still loads and gives the actions recorded before the Policy protocol
+    (float32 of a float64 forward pass; 1e-6 allows another BLAS's rounding)."""
+    from secr_env.policies import Policy, run_episode
+
+    actor = load_shipped("SECR-Grasp-v0")
+    assert isinstance(actor, Policy)
+    obs = np.linspace(-1, 1, actor.obs_dim)
+    expected = [0.5323318243026733, -0.1516191065311432, -0.025645829737186432]
+    np.testing.assert_allclose(actor.act(obs), expected, rtol=0, atol=1e-6)
+    np.testing.assert_array_equal(actor.act(obs, {"time": 0.0}), actor.act(obs))
+    env = gym.make("SECR-Grasp-v0", **actor.metadata["env_kwargs"])
+    first = []
+    run_episode(env, actor, seed=1000, max_steps=1, on_step=lambda s: first.append(s.action))
+    np.testing.assert_allclose(first[0], [-0.950322151184082, -1.0, -1.0], rtol=0, atol=1e-6)
+
+
+def test_loaded_policies_are_policies(tmp_path):
+    from secr_env.policies import Policy
+    from secr_env.training.evaluation import load_policy
+
+    loaded = load_policy("shipped", "SECR-Grasp-v0")
+    assert isinstance(loaded, Policy) and loaded.env_id == "SECR-Grasp-v0"
+    assert loaded.env_kwargs == {"observation": "object"}
+    obs = np.linspace(-1, 1, 12)
+    np.testing.assert_array_equal(loaded.act(obs), load_shipped("SECR-Grasp-v0").act(obs))
+    with pytest.raises(ValueError, match="env id"):
+        load_policy("shipped")
+    with pytest.raises(FileNotFoundError):
+        load_policy(tmp_path / "missing.npz")
+
+
 def test_shipped_policies_fit_their_env():
     for env_id in SHIPPED:
         actor = load_shipped(env_id)

@@ -153,7 +153,7 @@ def _scripted_from_info(info: dict, rng: np.random.Generator, variant: str) -> n
     """The scripted grasp of each world's object at its time (both read from ``info``, so the
     worlds' envs are not read), plus noise of std 0.02 on every servo."""
     acts = [
-        GraspPolicy.for_object(obj, variant).act(t) + rng.normal(0.0, 0.02, 3)
+        GraspPolicy.for_object(obj, variant).action_at(t) + rng.normal(0.0, 0.02, 3)
         for obj, t in zip(info["object"], info["time"], strict=True)
     ]
     return np.asarray(acts, dtype=np.float32)
@@ -393,7 +393,7 @@ def test_warp_cpu_device_gives_each_world_its_own_object():
     assert len(set(info["object"])) == 4, info["object"]
     for t in range(3):
         a = [
-            GraspPolicy.for_object(obj, "secr").act(time)
+            GraspPolicy.for_object(obj, "secr").action_at(time)
             for obj, time in zip(info_ref["object"], info_ref["time"], strict=True)
         ]
         a = np.stack(a).astype(np.float32)

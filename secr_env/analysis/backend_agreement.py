@@ -148,7 +148,7 @@ def measure_agreement(
         ended = False
         for t in range(end_step):
             acts = np.stack(
-                [p.act(r.unwrapped.data.time) for p, r in zip(policies, refs, strict=True)]
+                [p.action_at(r.unwrapped.data.time) for p, r in zip(policies, refs, strict=True)]
             ).astype(np.float32)
             if t < start_step:
                 for r, a in zip(refs, acts, strict=True):

@@ -139,9 +139,12 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode; ``options``: the task's reset options (the grasp task:
+        ``object``, ``object_offset_m``); an unknown option raises ``ValueError``."""
+        self.task.check_reset_options(options)
         super().reset(seed=seed)
         self.sim.reset()
-        self.task.reset_world(0, self.model, self.data, self.np_random)
+        self.task.reset_world(0, self.model, self.data, self.np_random, options)
         mujoco.mj_forward(self.model, self.data)
         obs, info = self.task.observe(_WORLD0, self._state(), self.sim.setpoint_rad[None])
         return obs[0], _row(info)

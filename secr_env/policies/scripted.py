@@ -1,19 +1,28 @@
 """Scripted open-loop policies: servo command profiles over time.
 
 Each policy maps the environment's elapsed time (s) to the normalised action
-``[bending, contraction A, contraction B]`` in [-1, 1] (-1 = servo at rest). Call
-:meth:`ScriptedPolicy.act` with the environment (or its ``info["time"]``) every step.
+``[bending, contraction A, contraction B]`` in [-1, 1] (-1 = servo at rest), float32, shape
+(3,). They implement :class:`secr_env.policies.Policy`: :meth:`ScriptedPolicy.act` reads the
+time from ``info["time"]`` (the environments put it there at reset and at every step), and
+:meth:`ScriptedPolicy.action_at` gives the action at any time ``t`` (s).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from secr_env.tasks.grasp import GRASP_DESIGNS
+from secr_env.tasks.grasp import GRASP_DESIGNS, robot_family
 
 REST = -1.0
+
+
+def _command(bend: float, contract_a: float, contract_b: float) -> np.ndarray:
+    """The action ``[bend, contract_a, contract_b]`` as float32, shape (3,)."""
+    return np.array([bend, contract_a, contract_b], dtype=np.float32)
 
 
 def _ramp(t: float, start: float, duration: float, lo: float, hi: float) -> float:
@@ -26,16 +35,25 @@ def _ramp(t: float, start: float, duration: float, lo: float, hi: float) -> floa
 
 @dataclass(frozen=True)
 class ScriptedPolicy:
-    """Base: subclasses implement :meth:`action_at`."""
+    """Base of the open-loop profiles: subclasses implement :meth:`action_at`.
+
+    A scripted policy is stateless: :meth:`reset` does nothing and the action depends on the
+    time only.
+    """
 
     name: str = "scripted"
 
     def action_at(self, t: float) -> np.ndarray:
+        """The action at elapsed time ``t`` (s): float32, shape (3,), in [-1, 1]."""
         raise NotImplementedError
 
-    def act(self, t: float) -> np.ndarray:
-        """Action (float32, shape (3,)) at elapsed time ``t`` (s)."""
-        return np.asarray(self.action_at(float(t)), dtype=np.float32)
+    def reset(self) -> None:
+        """Nothing to reset (the profile depends on the time only)."""
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        """The :class:`~secr_env.policies.Policy` step: the action at ``info["time"]`` (s);
+        ``obs`` is not read. For the action at a given time, call :meth:`action_at`."""
+        return np.asarray(self.action_at(float(info["time"])), dtype=np.float32)
 
 
 @dataclass(frozen=True)
@@ -51,7 +69,7 @@ class CurlPolicy(ScriptedPolicy):
     duration_s: float = 2.0
 
     def action_at(self, t: float) -> np.ndarray:
-        return np.array([_ramp(t, 0.0, self.duration_s, REST, self.level), REST, REST])
+        return _command(_ramp(t, 0.0, self.duration_s, REST, self.level), REST, REST)
 
 
 @dataclass(frozen=True)
@@ -73,7 +91,7 @@ class UncurlPolicy(ScriptedPolicy):
             bend = _ramp(t, 0.0, self.curl_s, REST, 1.0)
         else:
             bend = _ramp(t, self.curl_s + self.hold_s, self.uncurl_s, 1.0, REST)
-        return np.array([bend, REST, REST])
+        return _command(bend, REST, REST)
 
 
 @dataclass(frozen=True)
@@ -89,7 +107,7 @@ class ContractBendPolicy(ScriptedPolicy):
     def action_at(self, t: float) -> np.ndarray:
         c = _ramp(t, 0.0, self.contract_s, REST, 1.0)
         b = _ramp(t, self.contract_s, self.bend_s, REST, self.bend_level)
-        return np.array([b, c, c])
+        return _command(b, c, c)
 
 
 @dataclass(frozen=True)
@@ -111,7 +129,38 @@ class GraspPolicy(ScriptedPolicy):
         return cls(level=GRASP_DESIGNS[variant][obj].bend_level)
 
     def action_at(self, t: float) -> np.ndarray:
-        return np.array([_ramp(t, 0.0, self.wrap_s, REST, self.level), REST, REST])
+        return _command(_ramp(t, 0.0, self.wrap_s, REST, self.level), REST, REST)
+
+
+@dataclass(frozen=True)
+class TunedGraspPolicy:
+    """The tuned :class:`GraspPolicy` of whichever object the episode holds.
+
+    Reads the object from ``info["object"]`` (the grasp environments put it there at reset and
+    at every step), so one instance runs episodes with a random object. Stateless.
+
+    Args:
+        variant: robot family, ``"secr"`` or ``"ccecr"`` (see :meth:`for_env`).
+    """
+
+    variant: str = "secr"
+
+    def __post_init__(self) -> None:
+        if self.variant not in GRASP_DESIGNS:
+            raise ValueError(f"invalid variant={self.variant!r}: allowed {sorted(GRASP_DESIGNS)}")
+
+    @classmethod
+    def for_env(cls, env: Any) -> TunedGraspPolicy:
+        """The policy for the robot of grasp environment ``env`` (a gymnasium env)."""
+        return cls(robot_family(env.unwrapped.params.k))
+
+    def reset(self) -> None:
+        """Nothing to reset (the object is read from every step's ``info``)."""
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        """The tuned grasp of ``info["object"]`` at ``info["time"]`` (s); float32, shape (3,)."""
+        script = GraspPolicy.for_object(str(info["object"]), self.variant)
+        return script.action_at(float(info["time"]))
 
 
 POLICIES = {

@@ -6,6 +6,7 @@ normalisation statistics it was trained with (VecNormalize, frozen) and a JSON m
 (env id, algorithm, training steps, measured success rates). Inference is a few small matrix
 products, so the shipped policies work in the base install (no ``[train]`` extra).
 
+An :class:`MlpActor` implements :class:`secr_env.policies.Policy` (it reads the observation).
 The package ships one policy per env id listed in :data:`SHIPPED`; load one with
 :func:`load_shipped`.
 """
@@ -15,6 +16,7 @@ from __future__ import annotations
 import json
 import os
 import zipfile
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
@@ -96,10 +98,14 @@ class MlpActor:
             self.clip_obs,
         )
 
-    def act(self, obs: np.ndarray) -> np.ndarray:
+    def reset(self) -> None:
+        """Nothing to reset (the actor has no memory)."""
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any] | None = None) -> np.ndarray:
         """Deterministic action for one observation (shape (obs_dim,)) or a batch (B, obs_dim).
 
-        Returns float32 actions in the action bounds, shape (act_dim,) or (B, act_dim).
+        The :class:`~secr_env.policies.Policy` step; ``info`` is not read. Returns float32
+        actions in the action bounds, shape (act_dim,) or (B, act_dim).
         """
         o = np.asarray(obs)
         if o.shape[-1] != self.obs_dim or o.ndim not in (1, 2):
@@ -118,9 +124,6 @@ class MlpActor:
         if self.squash:  # SAC/TD3: tanh into [-1, 1], then rescaled to the bounds
             x = self.action_low + 0.5 * (np.tanh(x) + 1.0) * (self.action_high - self.action_low)
         return np.clip(x, self.action_low, self.action_high).astype(np.float32)
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.act(obs)
 
     # --- files -----------------------------------------------------------------------------
     def arrays(self) -> dict[str, np.ndarray]:

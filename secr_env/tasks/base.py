@@ -109,11 +109,26 @@ class Task:
         for name in self.WORLD_FIELDS:
             getattr(self, name)[i] = state[name]
 
+    #: Keys of ``reset(options=...)`` that :meth:`reset_world` reads.
+    RESET_OPTIONS: ClassVar[tuple[str, ...]] = ()
+
+    def check_reset_options(self, options: dict[str, Any] | None) -> None:
+        """ValueError for a key of ``options`` that this task does not read."""
+        bad = sorted(set(options or {}) - set(self.RESET_OPTIONS) - {"reset_mask"})
+        if bad:
+            raise ValueError(f"invalid reset option(s) {bad}: allowed {sorted(self.RESET_OPTIONS)}")
+
     def reset_world(
-        self, i: int, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator
+        self,
+        i: int,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        rng: np.random.Generator,
+        options: dict[str, Any] | None = None,
     ) -> None:
-        """Start world ``i``'s episode: draw its task from ``rng`` and set up its ``model`` and
-        ``data`` (subclasses extend this; here the last actions go to rest)."""
+        """Start world ``i``'s episode: draw its task from ``rng`` (``options``: the keys of
+        :attr:`RESET_OPTIONS`) and set up its ``model`` and ``data`` (subclasses extend this;
+        here the last actions go to rest)."""
         self.last_action[i] = -1.0
         self.prev_action[i] = -1.0
 

@@ -352,15 +352,47 @@ class GraspTask(Task):
         return grasp_layout(self.observation_mode)
 
     # --- reset -----------------------------------------------------------------------------
+    RESET_OPTIONS = ("object", "object_offset_m")
+
+    def check_reset_options(self, options: dict[str, Any] | None) -> None:
+        """As :meth:`Task.check_reset_options`; also the values: ``object`` one of
+        :data:`OBJECTS`, ``object_offset_m`` three finite numbers of at most 0.05 m."""
+        super().check_reset_options(options)
+        options = options or {}
+        if "object" in options and options["object"] not in OBJECTS:
+            raise ValueError(
+                f"invalid reset option object={options['object']!r}: allowed one of {list(OBJECTS)}"
+            )
+        if "object_offset_m" in options:
+            off = np.asarray(options["object_offset_m"], dtype=float)
+            if off.shape != (3,) or not np.all(np.isfinite(off)) or np.abs(off).max() > 0.05:
+                raise ValueError(
+                    f"invalid reset option object_offset_m={options['object_offset_m']!r}: "
+                    "allowed three finite numbers in [-0.05, 0.05] m (x, y, z, world frame)"
+                )
+
     def reset_world(
-        self, i: int, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator
+        self,
+        i: int,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        rng: np.random.Generator,
+        options: dict[str, Any] | None = None,
     ) -> None:
         """Draw world ``i``'s object, its pose, size and mass from ``rng``, and set it up in
-        the world's ``model`` and ``data``."""
-        super().reset_world(i, model, data, rng)
-        choice = self.choice
+        the world's ``model`` and ``data``.
+
+        ``options``: ``object`` (this episode's object instead of the task's choice) and
+        ``object_offset_m`` (x, y, z in m, world frame: added to the object's nominal pose
+        before the randomisation).
+        """
+        super().reset_world(i, model, data, rng, options)
+        options = options or {}
+        choice = options.get("object", self.choice)
         active = OBJECTS[int(rng.integers(len(OBJECTS)))] if choice == "random" else choice
-        pos = np.array(self.nominal[active])
+        pos = np.array(self.nominal[active]) + np.asarray(
+            options.get("object_offset_m", (0.0, 0.0, 0.0)), dtype=float
+        )
         size_scale = mass_scale = 1.0
         if self.randomize:
             pos = pos + rng.uniform(-1.0, 1.0, 3) * POS_NOISE_M

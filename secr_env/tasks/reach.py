@@ -101,9 +101,14 @@ class BendTask(Task):
         )
 
     def reset_world(
-        self, i: int, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator
+        self,
+        i: int,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        rng: np.random.Generator,
+        options: dict[str, Any] | None = None,
     ) -> None:
-        super().reset_world(i, model, data, rng)
+        super().reset_world(i, model, data, rng, options)
         ws = reachable_workspace(self.idx.params, "bend")
         # Targets are in the frame of the workspace sample, the world frame (same scene).
         self.target[i] = ws.tip_pos[int(rng.integers(len(ws.tip_pos)))]
@@ -161,9 +166,14 @@ class ContractTask(Task):
         )
 
     def reset_world(
-        self, i: int, model: mujoco.MjModel, data: mujoco.MjData, rng: np.random.Generator
+        self,
+        i: int,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        rng: np.random.Generator,
+        options: dict[str, Any] | None = None,
     ) -> None:
-        super().reset_world(i, model, data, rng)
+        super().reset_world(i, model, data, rng, options)
         ws = reachable_workspace(self.idx.params, "contract")
         self.target_length[i] = ws.length[int(rng.integers(len(ws.length)))]
 

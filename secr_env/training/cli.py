@@ -1,4 +1,6 @@
-"""Command line for training and evaluation (``train.py`` and ``secr-env train|evaluate``)."""
+"""Command line for training and evaluation (``train.py`` and ``secr-env
+train|evaluate|export``), with the error convention of :mod:`secr_env.cli`: a user error is one
+line ``secr-env: error: MESSAGE`` on stderr and exit status 2."""
 
 from __future__ import annotations
 
@@ -8,6 +10,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from secr_env.cli import PROG, ArgumentParser, SubParsers, run_command
 from secr_env.training.envs import VEC_BACKENDS
 from secr_env.training.hyperparams import ALGOS
 
@@ -49,13 +52,6 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
         "(secr_env.vector; warp needs secr-env[warp])",
     )
     p.add_argument(
-        "--vec-task-code",
-        choices=("per_world", "batched"),
-        default="per_world",
-        help="with --vec-backend cpu/warp: per_world (the single env's task code per world, "
-        "default) or batched (the grasp task vectorised over worlds; Grasp ids only)",
-    )
-    p.add_argument(
         "--pretrain-scripted",
         type=int,
         default=0,
@@ -71,7 +67,6 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_train(args: argparse.Namespace) -> int:
-    from secr_env.sim.warnings import install_mujoco_warning_handler
     from secr_env.training.run import (
         TrainConfig,
         exit_code,
@@ -80,7 +75,6 @@ def _cmd_train(args: argparse.Namespace) -> int:
         train,
     )
 
-    install_mujoco_warning_handler()
     cfg = TrainConfig(
         env=args.env,
         algo=args.algo,
@@ -102,7 +96,6 @@ def _cmd_train(args: argparse.Namespace) -> int:
         pretrain_episodes=args.pretrain_scripted,
         tensorboard=args.tensorboard,
         vec_backend=args.vec_backend,
-        vec_task_code=args.vec_task_code,
     )
     previous = install_signal_handlers()
     try:
@@ -110,9 +103,6 @@ def _cmd_train(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print("interrupted before training started; nothing saved", file=sys.stderr)
         return 130
-    except (ValueError, NotImplementedError, FileNotFoundError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
     finally:
         restore_signal_handlers(previous)
     state = "interrupted" if result.interrupted else "finished"
@@ -120,7 +110,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
     return exit_code(result)
 
 
-def add_train_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+def add_train_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     """Register ``train`` (``set_defaults(func=...)``, the function returns the exit code)."""
     p = subparsers.add_parser("train", help="train a PPO/SAC/TD3 policy on an environment")
     _add_train_args(p)
@@ -129,29 +119,22 @@ def add_train_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
-    from secr_env.sim.warnings import install_mujoco_warning_handler
     from secr_env.training.evaluation import evaluate, format_report
 
-    install_mujoco_warning_handler()
     model = args.model_flag or args.model
     if not model or (args.model_flag and args.model and args.model_flag != args.model):
-        print("error: give the model once, as MODEL or --model MODEL", file=sys.stderr)
-        return 2
-    try:
-        r = evaluate(
-            model,
-            args.env,
-            episodes=args.episodes,
-            seed=args.seed,
-            video=args.video,
-            algo=args.algo,
-            env_kwargs=args.env_kwargs,
-            deterministic=not args.stochastic,
-            device=args.device,
-        )
-    except (ValueError, FileNotFoundError, ImportError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        raise ValueError("give the model once, as MODEL or --model MODEL")
+    r = evaluate(
+        model,
+        args.env,
+        episodes=args.episodes,
+        seed=args.seed,
+        video=args.video,
+        algo=args.algo,
+        env_kwargs=args.env_kwargs,
+        deterministic=not args.stochastic,
+        device=args.device,
+    )
     if args.json:
         print(json.dumps(r, indent=2))
     else:
@@ -159,7 +142,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     """Register ``evaluate`` (``set_defaults(func=...)``, the function returns the exit code)."""
     p = subparsers.add_parser("evaluate", help="evaluate a saved policy (success rate, 95%% CI)")
     what = (
@@ -172,7 +155,9 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--env-kwargs", type=_json_dict, default=None)
-    p.add_argument("--video", default=None, help="MP4 path (needs imageio)")
+    p.add_argument(
+        "--video", default=None, help="MP4 path (needs imageio; MUJOCO_GL=egl without a display)"
+    )
     p.add_argument("--stochastic", action="store_true", help="sample actions")
     p.add_argument("--device", choices=("cpu", "auto"), default="cpu")
     p.add_argument("--json", action="store_true", help="print the full report as JSON")
@@ -181,40 +166,35 @@ def add_evaluate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from secr_env.sim.warnings import install_mujoco_warning_handler
-    from secr_env.training.evaluation import _run_config, evaluate
+    from secr_env.training.evaluation import evaluate, run_config
     from secr_env.training.export import export_policy
 
-    install_mujoco_warning_handler()
-    cfg = _run_config(Path(args.model)).get("args", {})
+    if args.test_episodes < 0:
+        raise ValueError(f"invalid test_episodes={args.test_episodes}: allowed an integer >= 0")
+    cfg = run_config(args.model).get("args", {})
     env_id = args.env or cfg.get("env")
     env_kwargs = args.env_kwargs if args.env_kwargs is not None else cfg.get("env_kwargs") or {}
     if not env_id:
-        print("error: no --env given and no config.json next to the model", file=sys.stderr)
-        return 2
+        raise ValueError("no --env given and no config.json next to the model")
     meta = {"env_id": env_id, "env_kwargs": env_kwargs, "source": Path(args.model).name}
-    try:
-        actor = export_policy(args.model, args.output, meta)
-        if args.test_episodes > 0:
-            # Recorded so that a test can re-run exactly these episodes (see tests).
-            r = evaluate(args.output, env_id, episodes=args.test_episodes, seed=args.test_seed)
-            actor = actor.with_metadata(
-                test_seeds={
-                    "seed": args.test_seed,
-                    "episodes": args.test_episodes,
-                    "success_rate": r["success_rate"],
-                    "mean_return": r["mean_return"],
-                }
-            )
-            actor.save(args.output)
-    except (ValueError, FileNotFoundError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    actor = export_policy(args.model, args.output, meta)
+    if args.test_episodes > 0:
+        # Recorded so that a test can re-run exactly these episodes (see tests).
+        r = evaluate(args.output, env_id, episodes=args.test_episodes, seed=args.test_seed)
+        actor = actor.with_metadata(
+            test_seeds={
+                "seed": args.test_seed,
+                "episodes": args.test_episodes,
+                "success_rate": r["success_rate"],
+                "mean_return": r["mean_return"],
+            }
+        )
+        actor.save(args.output)
     print(json.dumps(actor.metadata, indent=2))
     return 0
 
 
-def add_export_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+def add_export_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     """Register ``export``: an SB3 checkpoint to a NumPy policy file (no torch needed to run)."""
     p = subparsers.add_parser("export", help="export a trained policy to a NumPy .npz file")
     p.add_argument("model", help="a .zip saved by training")
@@ -233,7 +213,9 @@ def add_export_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``train.py``: the ``train`` command's arguments, without a sub-command."""
-    parser = argparse.ArgumentParser(prog="train.py", description="Train a policy on secr_env.")
+    """``train.py``: the ``train`` command's arguments, without a sub-command (same errors as
+    ``secr-env train``: one line ``secr-env: error: ...``, exit status 2)."""
+    parser = ArgumentParser(prog=f"{PROG} train", description="Train a policy on secr_env.")
     _add_train_args(parser)
-    return _cmd_train(parser.parse_args(argv))
+    parser.set_defaults(func=_cmd_train)
+    return run_command(parser, parser.parse_args(argv))

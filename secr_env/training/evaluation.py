@@ -1,4 +1,9 @@
-"""Evaluate a saved policy: success rate with a 95% Wilson interval, returns, episode lengths."""
+"""Evaluate a saved policy: success rate with a 95% Wilson interval, returns, episode lengths.
+
+Saved policies load as :class:`~secr_env.policies.Policy` objects (:func:`load_policy`; an SB3
+checkpoint through the :class:`SB3Policy` adapter) and run in
+:func:`secr_env.policies.run_episode`.
+"""
 
 from __future__ import annotations
 
@@ -6,11 +11,18 @@ import contextlib
 import json
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+from secr_env._checks import check_int
+from secr_env.policies.base import Policy
+
+if TYPE_CHECKING:
+    from secr_env.policies.rollout import Transition
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -26,8 +38,10 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tup
     return (lo, hi)
 
 
-def _run_config(model_path: Path) -> dict[str, Any]:
-    cfg = model_path.parent / "config.json"
+def run_config(model_path: str | os.PathLike[str]) -> dict[str, Any]:
+    """The ``config.json`` a training run wrote next to ``model_path`` (its ``"args"`` are the
+    :class:`~secr_env.training.run.TrainConfig`); ``{}`` if there is none or it is unreadable."""
+    cfg = Path(model_path).parent / "config.json"
     if cfg.is_file():
         try:
             return json.loads(cfg.read_text("utf-8"))
@@ -55,58 +69,49 @@ def evaluate(
     :mod:`secr_env.policies.trained`), or ``"shipped"`` for the policy shipped for ``env_id``.
     ``env_id``/``env_kwargs`` default to those in the run's ``config.json`` next to the model
     (or the policy file's metadata). Actions are deterministic by default. ``video``: an MP4
-    of all episodes (needs imageio, ``secr-env[video]``).
+    of all episodes, one frame after every step (needs imageio, ``secr-env[video]``, and
+    without a display ``MUJOCO_GL=egl`` set before Python starts; checked first).
     Returns ``success_rate``, ``success_ci95`` (Wilson), ``successes``, ``episodes``,
     ``mean_return``, ``std_return``, ``mean_length``, ``std_length``, ``returns``, ``lengths``,
     ``objects`` (grasp ids: the object of each episode).
     """
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    import gymnasium as gym
+    from secr_env.policies.rollout import check_video_backend, make_env, run_episode, video_writer
 
-    import secr_env  # noqa: F401 - registers the ids
-
-    if episodes < 1:
-        raise ValueError(f"invalid episodes={episodes}: allowed >= 1")
+    check_int("episodes", episodes, 1)
+    check_video_backend(video)
     policy = load_policy(model_path, env_id, algo=algo, device=device, deterministic=deterministic)
-    act, path = policy.act, policy.path
     env_id = env_id or policy.env_id
     if env_kwargs is None:
         env_kwargs = dict(policy.env_kwargs)
     if not env_id:
-        raise ValueError(f"no env id given and none recorded with {path}")
+        raise ValueError(f"no env id given and none recorded with {policy.path}")
     make_kw = {"render_mode": "rgb_array"} if video else {}
-    env = gym.make(env_id, **env_kwargs, **make_kw)
+    env = make_env(env_id, **env_kwargs, **make_kw)
     returns: list[float] = []
     lengths: list[int] = []
     successes: list[bool] = []
     objects: list[str] = []
     with contextlib.ExitStack() as stack:
         stack.callback(env.close)
-        writer = None
+        on_step = None
         if video:
-            from secr_env.demo import _video_writer
-
             fps = int(env.metadata.get("render_fps", 50))
-            writer = stack.enter_context(_video_writer(video, fps))
+            writer = stack.enter_context(video_writer(video, fps))
+
+            def on_step(_: Transition) -> None:
+                writer.append_data(env.render())
+
         for i in range(episodes):
-            obs, info = env.reset(seed=seed + i)
-            done, ret, length = False, 0.0, 0
-            while not done:
-                if writer is not None:
-                    writer.append_data(env.render())
-                obs, reward, terminated, truncated, info = env.step(act(obs))
-                ret += float(reward)
-                length += 1
-                done = terminated or truncated
-            returns.append(ret)
-            lengths.append(length)
-            successes.append(bool(info.get("is_success", False)))
-            if "object" in info:
-                objects.append(str(info["object"]))
+            r = run_episode(env, policy, seed=seed + i, on_step=on_step)
+            returns.append(r.episode_return)
+            lengths.append(r.length)
+            successes.append(r.success)
+            if "object" in r.info:
+                objects.append(str(r.info["object"]))
     k = int(sum(successes))
     lo, hi = wilson_interval(k, episodes)
     return {
-        "model": str(path),
+        "model": str(policy.path),
         "env": env_id,
         "episodes": episodes,
         "seed": seed,
@@ -124,14 +129,73 @@ def evaluate(
     }
 
 
-class LoadedPolicy(NamedTuple):
-    """A saved policy ready to run: ``act(obs) -> action``, the file it came from, and the env
-    id and keyword arguments recorded with it (None / {} if none were)."""
+class SB3Policy:
+    """A stable-baselines3 model as a :class:`~secr_env.policies.Policy` (it reads the
+    observation).
 
-    act: Callable[[np.ndarray], np.ndarray]
+    Args:
+        model: the SB3 algorithm (PPO, SAC or TD3) whose ``predict`` gives the action.
+        vecnormalize: the VecNormalize the model was trained with (its observation statistics
+            are applied, frozen), or None.
+        deterministic: the distribution's mode (True) or a sample (False, torch's generator).
+    """
+
+    def __init__(
+        self, model: Any, vecnormalize: Any | None = None, deterministic: bool = True
+    ) -> None:
+        self.model = model
+        self.vecnormalize = vecnormalize
+        self.deterministic = bool(deterministic)
+
+    @classmethod
+    def load(
+        cls,
+        path: str | os.PathLike[str],
+        algo: str | None = None,
+        *,
+        device: str = "cpu",
+        deterministic: bool = True,
+    ) -> SB3Policy:
+        """Load a checkpoint (``.zip``) and the VecNormalize statistics saved next to it."""
+        from secr_env.training.checkpoints import load_model, load_vecnormalize_stats
+
+        model = load_model(path, algo, device=device)
+        return cls(model, load_vecnormalize_stats(path), deterministic)
+
+    def reset(self) -> None:
+        """Nothing to reset (the MLP policies have no memory)."""
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any] | None = None) -> np.ndarray:
+        """The model's action for one observation, float32, shape (act_dim,); ``info`` is not
+        read."""
+        o = np.asarray(obs)[None]
+        vn = self.vecnormalize
+        if vn is not None and vn.norm_obs:
+            o = vn.normalize_obs(o)
+        action = self.model.predict(o, deterministic=self.deterministic)[0][0]
+        return np.asarray(action, dtype=np.float32)
+
+
+@dataclass(frozen=True)
+class LoadedPolicy:
+    """A saved policy ready to run: the :class:`~secr_env.policies.Policy`, the file it came
+    from, and the env id and keyword arguments recorded with it (None / {} if none were).
+
+    It is itself a policy (``reset`` and ``act`` are the wrapped policy's).
+    """
+
+    policy: Policy
     path: Path
     env_id: str | None
     env_kwargs: dict[str, Any]
+
+    def reset(self) -> None:
+        """Reset the wrapped policy."""
+        self.policy.reset()
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any] | None = None) -> np.ndarray:
+        """The wrapped policy's action (float32, shape (3,))."""
+        return self.policy.act(obs, {} if info is None else info)
 
 
 def load_policy(
@@ -142,8 +206,10 @@ def load_policy(
     device: str = "cpu",
     deterministic: bool = True,
 ) -> LoadedPolicy:
-    """Load an SB3 checkpoint (``.zip``, with its frozen VecNormalize statistics), a NumPy
-    policy file (``.npz``) or ``"shipped"`` (the policy shipped for ``env_id``)."""
+    """Load an SB3 checkpoint (``.zip``, with its frozen VecNormalize statistics, as an
+    :class:`SB3Policy`), a NumPy policy file (``.npz``, an
+    :class:`~secr_env.policies.trained.MlpActor`) or ``"shipped"`` (the policy shipped for
+    ``env_id``)."""
     from secr_env.policies.trained import MlpActor, shipped_path
 
     if str(model_path) == "shipped":
@@ -154,20 +220,10 @@ def load_policy(
     if path.suffix == ".npz":
         actor = MlpActor.load(path)
         meta = actor.metadata
-        return LoadedPolicy(actor.act, path, meta.get("env_id"), dict(meta.get("env_kwargs") or {}))
-    from secr_env.training.checkpoints import load_model, load_vecnormalize_stats
-
-    model = load_model(path, algo, device=device)
-    vn = load_vecnormalize_stats(path)
-
-    def act(obs: np.ndarray) -> np.ndarray:
-        o = obs[None]
-        if vn is not None and vn.norm_obs:
-            o = vn.normalize_obs(o)
-        return model.predict(o, deterministic=deterministic)[0][0]
-
-    args = _run_config(path).get("args", {})
-    return LoadedPolicy(act, path, args.get("env"), dict(args.get("env_kwargs") or {}))
+        return LoadedPolicy(actor, path, meta.get("env_id"), dict(meta.get("env_kwargs") or {}))
+    sb3 = SB3Policy.load(path, algo, device=device, deterministic=deterministic)
+    args = run_config(path).get("args", {})
+    return LoadedPolicy(sb3, path, args.get("env"), dict(args.get("env_kwargs") or {}))
 
 
 def format_report(r: dict[str, Any]) -> str:

@@ -3,8 +3,8 @@
 Pure RL on ``SECR-Grasp-v0`` finds no grasp within this machine's two-hour budget (README,
 "Training"): the hold reward only comes 3 s after the wrap that earns it, and random servo
 commands almost never wrap (0.05 success). :func:`pretrain_from_scripted` therefore runs the
-scripted grasp (:class:`~secr_env.policies.scripted.GraspPolicy`, one tuned level per object)
-for some episodes and, before RL starts:
+scripted grasp (:class:`~secr_env.policies.scripted.TunedGraspPolicy`, one tuned level per
+object) for some episodes of :func:`secr_env.policies.run_episode` and, before RL starts:
 
 * sets the VecNormalize observation statistics to those of the demonstrations;
 * fits the actor's deterministic action to the scripted action (mean squared error);
@@ -20,12 +20,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
-import secr_env  # noqa: F401 - registers the ids
-from secr_env.policies.scripted import GraspPolicy
-from secr_env.tasks.grasp import robot_family
+from secr_env._checks import check_int
+from secr_env.policies.base import NoisyPolicy
+from secr_env.policies.rollout import Transition, make_env, run_episode
+from secr_env.policies.scripted import TunedGraspPolicy
 
 _VAR_FLOOR = 1e-6
 
@@ -60,33 +60,34 @@ def scripted_demonstrations(
     """
     if "Grasp" not in env_id:
         raise ValueError(f"invalid env_id={env_id!r}: scripted demonstrations exist for Grasp ids")
-    if episodes < 1:
-        raise ValueError(f"invalid episodes={episodes}: allowed >= 1")
-    env = gym.make(env_id, **(env_kwargs or {}))
-    rng = np.random.default_rng(seed)
-    variant = robot_family(env.unwrapped.params.k)
-    obs_l, act_l, ret_l, objs, wins = [], [], [], [], []
-    for i in range(episodes):
-        obs, info = env.reset(seed=seed + i)
-        script = GraspPolicy.for_object(info["object"], variant)
-        rewards = []
-        done = False
-        while not done:
-            a = script.act(env.unwrapped.data.time)
-            obs_l.append(obs)
-            act_l.append(a)
-            noisy = np.clip(a + action_noise * rng.standard_normal(a.shape), -1.0, 1.0)
-            obs, r, term, trunc, info = env.step(noisy.astype(np.float32))
-            rewards.append(float(r))
-            done = term or trunc
-        g, rets = 0.0, []
-        for r in reversed(rewards):
-            g = r + gamma * g
-            rets.append(g)
-        ret_l.extend(reversed(rets))
-        objs.append(str(info["object"]))
-        wins.append(bool(info["is_success"]))
-    env.close()
+    check_int("episodes", episodes, 1)
+    env = make_env(env_id, **(env_kwargs or {}))
+    script = TunedGraspPolicy.for_env(env)
+    executed = NoisyPolicy(script, action_noise, np.random.default_rng(seed))
+    obs_l: list[np.ndarray] = []
+    act_l: list[np.ndarray] = []
+    ret_l: list[float] = []
+    objs: list[str] = []
+    wins: list[bool] = []
+    try:
+        for i in range(episodes):
+            rewards: list[float] = []
+
+            def record(step: Transition, rewards: list[float] = rewards) -> None:
+                obs_l.append(step.obs)
+                act_l.append(script.act(step.obs, step.info))  # the label: the clean action
+                rewards.append(step.reward)
+
+            result = run_episode(env, executed, seed=seed + i, on_step=record)
+            g, rets = 0.0, []
+            for r in reversed(rewards):
+                g = r + gamma * g
+                rets.append(g)
+            ret_l.extend(reversed(rets))
+            objs.append(str(result.info["object"]))
+            wins.append(result.success)
+    finally:
+        env.close()
     return Demonstrations(
         np.asarray(obs_l, dtype=np.float32),
         np.asarray(act_l, dtype=np.float32),

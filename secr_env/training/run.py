@@ -6,17 +6,16 @@ import dataclasses
 import importlib.metadata
 import importlib.util
 import json
-import os
 import signal
 import sys
 import warnings
 from pathlib import Path
 from typing import Any
 
+from secr_env._checks import check_choice, check_int
 from secr_env._io import write_text_atomic
+from secr_env.training.envs import VEC_BACKENDS
 from secr_env.training.hyperparams import ALGOS, algo_kwargs, load_hyperparams
-
-os.environ.setdefault("MUJOCO_GL", "egl")
 
 #: Exit codes: 0 finished; 130 interrupted by SIGINT (or KeyboardInterrupt); 143 by SIGTERM.
 EXIT_SIGINT = 128 + signal.SIGINT
@@ -25,6 +24,8 @@ EXIT_SIGTERM = 128 + signal.SIGTERM
 
 @dataclasses.dataclass
 class TrainConfig:
+    """What :func:`train` runs (the ``train`` command's arguments); :meth:`check` validates it."""
+
     env: str
     algo: str = "ppo"
     timesteps: int | None = None  # None: the hyper-parameters' n_timesteps
@@ -43,10 +44,34 @@ class TrainConfig:
     torch_threads: int = 1
     verbose: int = 0
     vec_backend: str = "none"  # "none" (SubprocVecEnv/DummyVecEnv), "cpu" or "warp" (batched)
-    vec_task_code: str = "per_world"  # batched env's task_code: "per_world" or "batched"
     # Grasp ids: scripted episodes for a warm start (behaviour cloning + value targets); 0: none
     pretrain_episodes: int = 0
     tensorboard: bool = False  # TensorBoard logs in <run dir>/tensorboard (extra "train")
+
+    def check(self) -> None:
+        """ValueError for a bad value: a count out of range, an unknown algorithm or vec
+        backend, a warm start outside the Grasp ids, an unknown env id or a keyword argument
+        the env does not take (one env is built to check the last two)."""
+        check_choice("algo", self.algo, ALGOS)
+        for name, lo in (("timesteps", 1), ("n_envs", 1)):
+            if getattr(self, name) is not None:
+                check_int(name, getattr(self, name), lo)
+        check_int("seed", self.seed, 0)
+        for name in ("save_freq", "eval_freq", "verbose", "pretrain_episodes"):
+            check_int(name, getattr(self, name), 0)
+        check_int("eval_episodes", self.eval_episodes, 1)
+        check_int("torch_threads", self.torch_threads, 1)
+        check_choice("vec_backend", self.vec_backend, VEC_BACKENDS)
+        if not isinstance(self.env_kwargs, dict):
+            raise ValueError(f"invalid env_kwargs={self.env_kwargs!r}: allowed a dict")
+        if self.pretrain_episodes > 0 and "Grasp" not in self.env:
+            raise ValueError(
+                f"invalid pretrain_episodes={self.pretrain_episodes} for env={self.env!r}: "
+                "the scripted warm start exists for Grasp ids only (allowed 0)"
+            )
+        from secr_env.policies.rollout import make_env
+
+        make_env(self.env, **self.env_kwargs).close()
 
 
 @dataclasses.dataclass
@@ -151,9 +176,12 @@ def _close(venv: Any) -> None:
 def train(cfg: TrainConfig) -> TrainResult:
     """Run one training; see the module docstring of :mod:`secr_env.training`.
 
-    A KeyboardInterrupt (SIGINT/SIGTERM once :func:`install_signal_handlers` ran) during training
-    saves ``interrupted_model.zip`` and returns with ``interrupted=True``.
+    The configuration and the checkpoint to resume from are checked first
+    (:meth:`TrainConfig.check`; ValueError). A KeyboardInterrupt (SIGINT/SIGTERM once
+    :func:`install_signal_handlers` ran) during training saves ``interrupted_model.zip`` and
+    returns with ``interrupted=True``.
     """
+    cfg.check()
     import numpy as np
     import torch
     from stable_baselines3.common.utils import set_random_seed
@@ -170,8 +198,6 @@ def train(cfg: TrainConfig) -> TrainResult:
     )
     from secr_env.training.envs import make_vec_env
 
-    if cfg.algo not in ALGOS:
-        raise ValueError(f"unknown algorithm {cfg.algo!r}; choose from {ALGOS}")
     if cfg.resume is not None:
         resumed_algo = infer_algo(cfg.resume)  # validates the checkpoint before anything starts
         if resumed_algo != cfg.algo:
