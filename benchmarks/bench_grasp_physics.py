@@ -36,7 +36,7 @@ VARIANTS = {
 
 
 def _rate(env_id: str, robot: dict, noise: float, episodes: int) -> float:
-    variant = "ccecr" if env_id.startswith("CCECR") else "secr"
+    variant = gym.spec(env_id).kwargs["variant"]
     steps, cpu = 0, 0.0
     for obj in OBJECTS:
         env = gym.make(env_id, object=obj, robot=robot)

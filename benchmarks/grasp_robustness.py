@@ -34,7 +34,7 @@ import numpy as np
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
 from secr_env.policies import GraspPolicy
-from secr_env.tasks.grasp import OBJECTS, robot_family
+from secr_env.tasks.grasp import OBJECTS
 from secr_env.training.evaluation import wilson_interval
 
 NOISE_SEED = 12345
@@ -66,7 +66,7 @@ def run_cell(
     """Success count of the scripted grasp in one condition (see the module docstring)."""
     env = gym.make(env_id, object=obj, **env_kwargs)
     u = env.unwrapped
-    variant = robot_family(u.params.k)
+    variant = u.params.family
     options = None
     if offset is not None:
         axis, d = offset

@@ -15,6 +15,7 @@ import numpy as np
 
 from secr_env._checks import check_int
 from secr_env._io import write_text_atomic
+from secr_env.envs.registration import env_id
 from secr_env.policies.base import Policy
 from secr_env.policies.rollout import (
     Transition,
@@ -40,16 +41,16 @@ _DEMO_ENV = {
     "contract-bend": ("Contract", 200),
     "grasp": ("Grasp", 250),
 }
-_PREFIX = {"secr": "SECR", "ccecr": "CCECR"}
+DEMO_VARIANTS = ("secr", "ccecr")
 
 
 def demo_env_id(demo: str, variant: str) -> str:
     """The env id a demo runs in, e.g. ``SECR-Grasp-v0``; ValueError for a bad name."""
     if demo not in DEMOS:
         raise ValueError(f"invalid demo={demo!r}: allowed {list(DEMOS)}")
-    if variant not in _PREFIX:
-        raise ValueError(f"invalid variant={variant!r}: allowed {sorted(_PREFIX)}")
-    return f"{_PREFIX[variant]}-{_DEMO_ENV[demo][0]}-v0"
+    if variant not in DEMO_VARIANTS:
+        raise ValueError(f"invalid variant={variant!r}: allowed {sorted(DEMO_VARIANTS)}")
+    return env_id(variant, _DEMO_ENV[demo][0])
 
 
 def make_demo(
@@ -87,7 +88,7 @@ def _success(demo: str, env: gym.Env, info: dict[str, Any], total_bend_deg: floa
     if demo == "grasp":
         return bool(info["is_success"])
     if demo == "curl":
-        return total_bend_deg >= (360.0 if p.k < 1.0 else 180.0)
+        return total_bend_deg >= (360.0 if p.family == "secr" else 180.0)
     if demo == "uncurl":
         return total_bend_deg < 10.0
     shortening = p.length_m() - info["length"]

@@ -337,3 +337,15 @@ def test_observation_layout_names_every_index(env):
         assert fields["contacts"][0] == np.float32(min(info["contacts"], 20) / 20)
     with pytest.raises(KeyError, match="no observation field"):
         layout.slice("no_such_field")
+
+
+def test_env_id_table():
+    from secr_env.envs.registration import env_id, env_ids
+
+    assert env_id("ccecr_full", "Grasp") == "CCECR-Grasp-v0"
+    assert {env_id(v, t) for v in ("secr", "ccecr") for t in ("Bend", "Contract", "Grasp")} == set(
+        env_ids()
+    )
+    for bad in (("octopus", "Bend"), ("secr", "Swim")):
+        with pytest.raises(ValueError, match="invalid"):
+            env_id(*bad)

@@ -23,7 +23,6 @@ import numpy as np
 from secr_env._checks import check_int
 from secr_env.envs.grasp import GraspEnv
 from secr_env.policies.scripted import GraspPolicy
-from secr_env.tasks.grasp import robot_family
 from secr_env.vector import BatchedVectorEnv
 
 
@@ -143,7 +142,7 @@ def measure_agreement(
         for i, r in enumerate(refs):
             r.reset(seed=seed + i)
         vec.reset(seed=seed)
-        variant = robot_family(refs[0].unwrapped.params.k)
+        variant = refs[0].unwrapped.params.family
         policies = [GraspPolicy.for_object(r.unwrapped.active, variant) for r in refs]
         ended = False
         for t in range(end_step):

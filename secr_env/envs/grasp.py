@@ -16,7 +16,6 @@ from secr_env.tasks.grasp import (
     OBJECTS,
     OBSERVATIONS,
     GraspTask,
-    robot_family,
 )
 
 __all__ = ["HELD_MAX_DISPLACEMENT_M", "MAX_CONTACTS", "OBSERVATIONS", "GraspEnv"]
@@ -119,7 +118,7 @@ class GraspEnv(RollingDiskEnv):
         self.objects = self.task.objects
 
     def _make_task(self) -> GraspTask:
-        designs = GRASP_DESIGNS[robot_family(self.params.k)]
+        designs = GRASP_DESIGNS[self.params.family]
         return GraspTask(
             self.model,
             self.idx,

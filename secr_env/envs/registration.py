@@ -18,6 +18,23 @@ ENV_SPECS = {
     "Grasp": ("secr_env.envs.grasp:GraspEnv", 250),
 }
 VARIANTS = {"SECR": "secr", "CCECR": "ccecr"}
+#: Registered id prefix of every robot preset (``ccecr_full``: a CCECR whose contraction
+#: tendons run to the tip, made with ``gym.make("CCECR-...", variant="ccecr_full")``).
+PRESET_PREFIX = {"secr": "SECR", "ccecr": "CCECR", "ccecr_full": "CCECR"}
+
+
+def env_id(variant: str, task: str) -> str:
+    """The registered id of ``task`` (``"Bend"``, ``"Contract"``, ``"Grasp"``) for a robot
+    preset, e.g. ``env_id("ccecr", "Grasp") == "CCECR-Grasp-v0"``.
+
+    Raises:
+        ValueError: an unknown preset or task.
+    """
+    if variant not in PRESET_PREFIX:
+        raise ValueError(f"invalid variant={variant!r}: allowed {sorted(PRESET_PREFIX)}")
+    if task not in ENV_SPECS:
+        raise ValueError(f"invalid task={task!r}: allowed {sorted(ENV_SPECS)}")
+    return f"{PRESET_PREFIX[variant]}-{task}-v0"
 
 
 def env_ids() -> list[str]:

@@ -9,7 +9,7 @@ from secr_env.model.generator import (
     servo_properties,
     to_xml,
 )
-from secr_env.model.params import PRESETS, RobotParams, preset
+from secr_env.model.params import PRESETS, RobotParams, preset, robot_family
 
 __all__ = [
     "PRESETS",
@@ -20,6 +20,7 @@ __all__ = [
     "build_scene_spec",
     "joint_properties",
     "preset",
+    "robot_family",
     "servo_properties",
     "to_xml",
 ]

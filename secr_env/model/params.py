@@ -192,6 +192,11 @@ class RobotParams:
         r = self.rolling_radii_m()
         return [r[j] + r[j + 1] for j in range(self.n_joints)]
 
+    @property
+    def family(self) -> str:
+        """``"secr"`` for a log-spiral robot (k < 1), ``"ccecr"`` for constant curvature."""
+        return robot_family(self.k)
+
     def length_m(self) -> float:
         """Straight length from the base face to the tip face, m (sum of 2 r_n)."""
         return 2.0 * sum(self.rolling_radii_m())
@@ -339,6 +344,12 @@ PRESETS: dict[str, RobotParams] = {
     ),
 }
 PRESETS["ccecr_full"] = PRESETS["ccecr"].replace(name="ccecr_full", contraction_end="tip")
+
+
+def robot_family(k: float) -> str:
+    """``"secr"`` for a log-spiral robot (k < 1), ``"ccecr"`` for constant curvature (k = 1):
+    the one place that tells the two designs apart by their radius ratio."""
+    return "secr" if k < 1.0 else "ccecr"
 
 
 def preset(variant: str, **overrides: Any) -> RobotParams:

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from secr_env.tasks.grasp import GRASP_DESIGNS, robot_family
+from secr_env.tasks.grasp import GRASP_DESIGNS
 
 REST = -1.0
 
@@ -152,7 +152,7 @@ class TunedGraspPolicy:
     @classmethod
     def for_env(cls, env: Any) -> TunedGraspPolicy:
         """The policy for the robot of grasp environment ``env`` (a gymnasium env)."""
-        return cls(robot_family(env.unwrapped.params.k))
+        return cls(env.unwrapped.params.family)
 
     def reset(self) -> None:
         """Nothing to reset (the object is read from every step's ``info``)."""

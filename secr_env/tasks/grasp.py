@@ -30,12 +30,13 @@ import mujoco
 import numpy as np
 
 from secr_env.model import names as nm
+from secr_env.model.params import robot_family
 from secr_env.sim.robot import RobotIndex
 from secr_env.sim.state import BatchState
 from secr_env.tasks.base import Task, distance_m
 from secr_env.tasks.observation import ObservationLayout, field
 
-__all__ = ["GraspTask", "distance_m"]  # and the constants and helpers below
+__all__ = ["GraspTask", "distance_m", "robot_family"]  # and the constants and helpers below
 
 OBJECTS = ("box", "mouse", "duster", "cylinder")
 MASS_RANGE = (0.8, 1.2)
@@ -73,11 +74,6 @@ GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
         "cylinder": GraspDesign((0.045, 0.0, 0.440), 1.0),
     },
 }
-
-
-def robot_family(k: float) -> str:
-    """``"secr"`` for a log-spiral robot (k < 1), ``"ccecr"`` for constant curvature."""
-    return "secr" if k < 1.0 else "ccecr"
 
 
 #: Contacts whose forces an object's robot contact sensor reports (its ``num``).

@@ -10,16 +10,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from secr_env.envs.registration import env_id
 from secr_env.vector.env import BatchedVectorEnv
-
-# Registered id prefix of each robot preset (``ccecr_full`` is a CCECR with longer tendons).
-_PREFIX = {"secr": "SECR", "ccecr": "CCECR", "ccecr_full": "CCECR"}
 
 
 def _creator(task: str) -> Callable[..., BatchedVectorEnv]:
     def make(num_envs: int = 1, variant: str = "secr", **kwargs: Any) -> BatchedVectorEnv:
-        prefix = _PREFIX.get(variant, "SECR")
-        return BatchedVectorEnv(f"{prefix}-{task}-v0", num_envs, variant=variant, **kwargs)
+        return BatchedVectorEnv(env_id(variant, task), num_envs, variant=variant, **kwargs)
 
     make.__name__ = make.__qualname__ = f"make_{task.lower()}"
     make.__doc__ = f"A batched {task} vector env of ``num_envs`` worlds (see BatchedVectorEnv)."
