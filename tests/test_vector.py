@@ -495,7 +495,7 @@ def test_warp_warns_about_cylinder_multiccd():
 
 
 def test_cylinder_multiccd_pairs_are_the_non_adjacent_disks():
-    from secr_env.vector.backends import cylinder_multiccd_pairs
+    from secr_env.vector.diagnostics import cylinder_multiccd_pairs
 
     m = gym.make("SECR-Bend-v0").unwrapped.model
     pairs = cylinder_multiccd_pairs(m)

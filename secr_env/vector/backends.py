@@ -33,6 +33,7 @@ import numpy as np
 
 from secr_env.sim.simulation import Simulation
 from secr_env.sim.state import DENSE, BatchState
+from secr_env.vector.diagnostics import cylinder_multiccd_pairs
 
 _INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 
@@ -237,37 +238,6 @@ class _HostView:
 _BOUND_FIELDS = (*DENSE, "sensordata")
 #: MjData fields that make up a world's state on the device (with ``time`` and ``ctrl``).
 _STATE_FIELDS = ("qpos", "qvel", "act", "qacc_warmstart", "mocap_pos", "mocap_quat", "eq_active")
-_MULTICCD_OFF = int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
-_CYLINDER = int(mujoco.mjtGeom.mjGEOM_CYLINDER)
-
-
-def cylinder_multiccd_pairs(model: mujoco.MjModel) -> list[tuple[str, str]]:
-    """Cylinder-cylinder geom pairs that MuJoCo Warp 4.0 collides with its multi-contact.
-
-    Pairs of cylinders on different bodies that the collision filters (contype/conaffinity,
-    ``<exclude>``) let touch, while multiccd is on (empty when ``mjDSBL_MULTICCD`` is set):
-    the pair type whose contacts Warp gets wrong (:class:`WarpBackend`). Cylinders against
-    boxes and meshes agree with C MuJoCo with multiccd on or off.
-    """
-    if model.opt.disableflags & _MULTICCD_OFF:
-        return []
-    excluded = set(model.exclude_signature.tolist())
-    live = [g for g in range(model.ngeom) if model.geom_contype[g] or model.geom_conaffinity[g]]
-    pairs = []
-    for a_i, a in enumerate(live):
-        for b in live[a_i + 1 :]:
-            if model.geom_type[a] != _CYLINDER or model.geom_type[b] != _CYLINDER:
-                continue
-            ba, bb = int(model.geom_bodyid[a]), int(model.geom_bodyid[b])
-            if ba == bb or ((min(ba, bb) << 16) + max(ba, bb)) in excluded:
-                continue
-            if not (
-                model.geom_contype[a] & model.geom_conaffinity[b]
-                or model.geom_contype[b] & model.geom_conaffinity[a]
-            ):
-                continue
-            pairs.append((model.geom(a).name, model.geom(b).name))
-    return pairs
 
 
 class WarpBackend(PhysicsBackend):
@@ -284,16 +254,11 @@ class WarpBackend(PhysicsBackend):
     finite, and is then re-stepped serially in C MuJoCo.
 
     Contacts: with multiccd on (the envs' default), MuJoCo Warp 4.0's multi-contact for a pair
-    of cylinders (disk on disk, disk on the grasp cylinder) finds other contacts than C MuJoCo.
-    Measured on a SECR disk pressed into the grasp cylinder: C MuJoCo and a brute-force search
-    over separating translations give a depth of 1.94 mm along the rim normal; Warp reports two
-    contacts 0.56 mm deep along the disk's axis, 73 degrees away (separating the pair along
-    that axis takes 5.2 mm). Teacher-forced along a scripted cylinder grasp
-    (:mod:`secr_env.analysis.backend_agreement`), the tip lands 0.89 mm from C's after one
-    control step (median; 257 of 332 steps with other contacts); with ``multiccd=False`` 0.3 um
-    (3 of 340). Box, duster and mouse agree either way (medians 0.2-5 um). Building this
-    backend on a model with cylinder-cylinder pairs and multiccd on warns
-    (:func:`cylinder_multiccd_pairs`); ``benchmarks/bench_warp_agreement.py`` measures it all.
+    of cylinders (disk on disk, disk on the grasp cylinder) finds other contacts than C MuJoCo,
+    so the two diverge in such contacts; with ``multiccd=False`` they agree (measurements:
+    ``docs/benchmarks.md``, ``benchmarks/bench_warp_agreement.py``). Building this backend on
+    a model with cylinder-cylinder pairs and multiccd on warns
+    (:func:`~secr_env.vector.diagnostics.cylinder_multiccd_pairs`).
     """
 
     name = "warp"
