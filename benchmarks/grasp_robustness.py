@@ -1,8 +1,10 @@
 """Scripted-grasp robustness: success under per-step command noise and object pose offsets.
 
-For each robot (``--envs``), object and condition this runs the scripted grasp
-(:meth:`secr_env.policies.GraspPolicy.for_object`) on seeds ``--seed .. --seed + N - 1``
-and reports the success rate with its 95 % Wilson interval. Conditions:
+For each robot (``--envs``), object and condition this runs the scripted grasp on seeds
+``--seed .. --seed + N - 1`` and reports the success rate with its 95 % Wilson interval.
+``--policy open-loop`` (default) is the tuned bend profile of each object
+(:class:`secr_env.policies.TunedGraspPolicy`); ``--policy closed-loop`` steers it towards the
+object (:class:`secr_env.policies.ClosedLoopGraspPolicy`). Conditions:
 
 * ``noise=S``: per-step Gaussian noise of std ``S`` on all three commands, clipped to
   [-1, 1]; the noise of episode ``seed`` comes from ``np.random.default_rng([12345, seed])``,
@@ -33,12 +35,14 @@ import numpy as np
 
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
-from secr_env.policies import GraspPolicy
+from secr_env.policies import ClosedLoopGraspPolicy, Policy, TunedGraspPolicy
 from secr_env.tasks.grasp import OBJECTS
 from secr_env.training.evaluation import wilson_interval
 
 NOISE_SEED = 12345
 CONE_LIMIT = 0.95
+#: ``--policy`` values: the scripted grasp policy of a robot family.
+GRASP_POLICIES = {"open-loop": TunedGraspPolicy, "closed-loop": ClosedLoopGraspPolicy}
 
 
 def _cone_usage(model: mujoco.MjModel, data: mujoco.MjData, i: int, f6: np.ndarray) -> float:
@@ -62,6 +66,7 @@ def run_cell(
     offset: tuple[str, float] | None,
     cone: bool,
     env_kwargs: dict[str, Any],
+    policy: str = "open-loop",
 ) -> dict[str, Any]:
     """Success count of the scripted grasp in one condition (see the module docstring)."""
     env = gym.make(env_id, object=obj, **env_kwargs)
@@ -73,18 +78,19 @@ def run_cell(
         off = np.zeros(3)
         off["xyz".index(axis)] = d
         options = {"object_offset_m": off}
-    script = GraspPolicy.for_object(obj, variant)
+    script: Policy = GRASP_POLICIES[policy](variant)
     held, at_limit, contact_steps = 0, 0, 0
     f6 = np.zeros(6)
     for i in range(episodes):
         rng = np.random.default_rng([NOISE_SEED, seed + i])
-        env.reset(seed=seed + i, options=options)
-        done, info = False, {}
+        obs, info = env.reset(seed=seed + i, options=options)
+        script.reset()
+        done = False
         while not done:
-            a = script.action_at(u.data.time)
+            a = script.act(obs, info)
             if noise > 0.0:
                 a = np.clip(a + rng.normal(0.0, noise, 3), -1.0, 1.0).astype(np.float32)
-            _, _, term, trunc, info = env.step(a)
+            obs, _, term, trunc, info = env.step(a)
             done = term or trunc
             if cone and info["released"]:
                 g = u.objects[u.active].geom
@@ -100,6 +106,7 @@ def run_cell(
         "object": obj,
         "noise": noise,
         "offset": None if offset is None else f"{offset[0]}:{offset[1]:+g}",
+        "policy": policy,
         "held": held,
         "episodes": episodes,
         "rate": held / episodes,
@@ -120,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--offsets", default="", help="offset distance in m (each axis, +-)")
     ap.add_argument("--cone", action="store_true", help="report the cone-limit fraction")
     ap.add_argument("--env-kwargs", default="{}", help="JSON keyword arguments for gym.make")
+    ap.add_argument("--policy", choices=sorted(GRASP_POLICIES), default="open-loop")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--json", default=None, help="write the results here (atomically)")
     args = ap.parse_args(argv)
@@ -142,6 +150,7 @@ def main(argv: list[str] | None = None) -> int:
             for s in noises:
                 cells.append(
                     (env_id, obj, args.episodes, args.seed, s, None, args.cone, env_kwargs)
+                    + (args.policy,)
                 )
             for d in offsets:
                 for axis in "xyz":
@@ -149,6 +158,7 @@ def main(argv: list[str] | None = None) -> int:
                         off = (axis, sign * d)
                         cells.append(
                             (env_id, obj, args.episodes, args.seed, 0.0, off, False, env_kwargs)
+                            + (args.policy,)
                         )
     with ProcessPoolExecutor(args.jobs) as pool:
         results = list(pool.map(run_cell, *zip(*cells, strict=True)))

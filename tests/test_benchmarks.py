@@ -161,6 +161,12 @@ def test_grasp_robustness_reports_rates_and_cone_use(tmp_path):
     (row,) = json.loads(out.read_text())
     assert row["episodes"] == 1 and row["held"] in (0, 1) and 0 <= row["ci95"][0] <= 1
     assert 0.0 <= row["cone_limit_fraction"] <= 1.0
+    # the closed-loop grasp, one episode 10 mm off along y
+    argv += ["--noise", "", "--offsets", "0.01", "--policy", "closed-loop", "--json", str(out)]
+    assert grasp_robustness.main(argv) == 0
+    rows = json.loads(out.read_text())
+    assert len(rows) == 6 and {r["policy"] for r in rows} == {"closed-loop"}
+    assert {r["offset"] for r in rows} == {f"{a}:{d:+g}" for a in "xyz" for d in (0.01, -0.01)}
     assert grasp_robustness.main(["--episodes", "0"]) == 2  # a user error, before any work
 
 

@@ -139,3 +139,20 @@ def test_reset_options_place_the_object():
         with pytest.raises(ValueError, match=match):
             env.reset(seed=0, options=bad)
     env.close()
+
+
+def test_closed_loop_grasp_steers_towards_the_object():
+    """The steered grasp pulls the contraction servo on the object's side by |y| / steer_m of
+    its travel (at most all of it) and bends as the open-loop grasp does."""
+    from secr_env.policies import ClosedLoopGraspPolicy
+
+    p = ClosedLoopGraspPolicy("secr", steer_m=0.008)
+    info = {"time": 1.0, "object": "box", "object_pos": np.array([0.06, 0.004, 0.4])}
+    a = p.act(None, info)
+    assert a[0] == GraspPolicy.for_object("box", "secr").action_at(1.0)[0]
+    np.testing.assert_allclose(a[1:], [-1.0, -0.5], atol=1e-7)
+    info["object_pos"] = np.array([0.06, -0.02, 0.4])
+    np.testing.assert_allclose(p.act(None, info)[1:], [0.0, -1.0], atol=1e-7)
+    for bad in (0.0, -0.01, float("nan")):
+        with pytest.raises(ValueError, match="steer_m"):
+            ClosedLoopGraspPolicy("secr", steer_m=bad)

@@ -2,7 +2,8 @@
 episode loop that runs them (:func:`run_episode`).
 
 * :mod:`secr_env.policies.scripted`: open-loop servo profiles over time (they read
-  ``info["time"]``), and :class:`TunedGraspPolicy`, the tuned grasp of the episode's object;
+  ``info["time"]``), :class:`TunedGraspPolicy`, the tuned grasp of the episode's object, and
+  :class:`ClosedLoopGraspPolicy`, that grasp steered towards the object;
 * :mod:`secr_env.policies.trained`: trained policies exported to NumPy (:class:`MlpActor`,
   they read the observation); an SB3 model is adapted by
   :class:`secr_env.training.evaluation.SB3Policy`;
@@ -13,6 +14,7 @@ from secr_env.policies.base import NoisyPolicy, Policy, RandomPolicy
 from secr_env.policies.rollout import EpisodeResult, Transition, run_episode
 from secr_env.policies.scripted import (
     POLICIES,
+    ClosedLoopGraspPolicy,
     ContractBendPolicy,
     CurlPolicy,
     GraspPolicy,
@@ -23,6 +25,7 @@ from secr_env.policies.scripted import (
 
 __all__ = [
     "POLICIES",
+    "ClosedLoopGraspPolicy",
     "ContractBendPolicy",
     "CurlPolicy",
     "EpisodeResult",

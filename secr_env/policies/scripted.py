@@ -163,6 +163,53 @@ class TunedGraspPolicy:
         return script.action_at(float(info["time"]))
 
 
+@dataclass(frozen=True)
+class ClosedLoopGraspPolicy:
+    """The tuned grasp of ``info["object"]``, steered across the bending plane towards the
+    object with the contraction servos (closed loop on the object's position).
+
+    The bending servo follows the object's :class:`GraspPolicy` profile. The two contraction
+    tendons lie across the bending tendon's plane, so pulling one of them bends the arm out of
+    that plane (world y): each step the policy pulls the one on the object's side by
+    ``|y| / steer_m`` of its travel (at most all of it), where ``y`` is the object's centre
+    (``info["object_pos"]``, m, world frame; the arm hangs at y = 0). A held object whose
+    centre of mass sits beside the thin arm tips off it; steering puts the arm under it. One
+    contraction servo at full pull moves the middle of the SECR arm by about 17 mm; ``steer_m``
+    = 8 mm was the best of 17, 8 and 4 mm on the SECR box 10 mm off its pose (see
+    ``docs/grasp-physics.md``).
+
+    Args:
+        variant: robot family, ``"secr"`` or ``"ccecr"``.
+        steer_m: object offset (m) that commands one contraction servo's full travel (> 0).
+    """
+
+    variant: str = "secr"
+    steer_m: float = 0.008
+
+    def __post_init__(self) -> None:
+        if self.variant not in GRASP_DESIGNS:
+            raise ValueError(f"invalid variant={self.variant!r}: allowed {sorted(GRASP_DESIGNS)}")
+        if not (isinstance(self.steer_m, (int, float)) and 0.0 < self.steer_m < 1.0):
+            raise ValueError(f"invalid steer_m={self.steer_m!r}: allowed a length in (0, 1) m")
+
+    @classmethod
+    def for_env(cls, env: Any) -> ClosedLoopGraspPolicy:
+        """The policy for the robot of grasp environment ``env`` (a gymnasium env)."""
+        return cls(env.unwrapped.params.family)
+
+    def reset(self) -> None:
+        """Nothing to reset (every step reads the object from ``info``)."""
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        """The steered grasp action (float32, shape (3,)) for the step's ``info``: reads
+        ``time`` (s), ``object`` and ``object_pos`` (m)."""
+        script = GraspPolicy.for_object(str(info["object"]), self.variant)
+        bend = float(script.action_at(float(info["time"]))[0])
+        d = min(max(float(info["object_pos"][1]) / self.steer_m, -1.0), 1.0)
+        # -1 is a servo at rest: the servo on the object's side pulls by |d| of its travel.
+        return _command(bend, REST + max(-d, 0.0), REST + max(d, 0.0))
+
+
 POLICIES = {
     "curl": CurlPolicy,
     "uncurl": UncurlPolicy,
