@@ -194,7 +194,7 @@ def test_shipped_grasp_policy_reaches_its_recorded_success_rate():
     assert recorded["seed"] == 1000 and recorded["episodes"] == SHIPPED_TEST_SEEDS
     r = evaluate("shipped", "SECR-Grasp-v0", episodes=SHIPPED_TEST_SEEDS, seed=1000)
     assert r["success_rate"] >= recorded["success_rate"] - SHIPPED_MARGIN, r
-    # and it is a real policy: random actions held 0 of 400 held-out objects (README), so
+    # and it is a real policy: random actions held 0 of 400 held-out objects (docs/history.md), so
     # 5 of 20 cannot be luck
     assert r["success_rate"] >= 0.25, r
 

@@ -44,9 +44,9 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             ``perspective_view``).
         multiccd: MuJoCo's multi-contact convex collision (default True, MuJoCo's default):
             several contact points per pair of convex geoms (arm disk on object, disk on
-            disk) where faces meet. False sets ``mjDSBL_MULTICCD``: one point per pair; the
-            README compares the two on the grasps. Use False with the ``warp`` vector backend,
-            which agrees with C MuJoCo in contact only then
+            disk) where faces meet. False sets ``mjDSBL_MULTICCD``: one point per pair
+            (``docs/history.md`` compares the two on the grasps). Use False with the
+            ``warp`` vector backend, which agrees with C MuJoCo in contact only then
             (:class:`~secr_env.vector.backends.WarpBackend`).
     """
 

@@ -7,11 +7,12 @@ Design (why it is built this way):
   centres) and a hinge at the centre of disk ``j + 1`` (angle ``beta``), coupled by a joint
   equality ``beta = (r_j / r_{j+1}) alpha``: the contact point travels the same arc on both
   circles. A single hinge at the contact point would shrink the centre distance and get the tendon
-  moment arm wrong (4 % at 10 deg per joint). The total rolling angle is ``alpha + beta``.
+  moment arm wrong (by a few per cent at 10 deg per joint). The total rolling angle is
+  ``alpha + beta``.
 * **Two rolling axes.** The paper's perpendicular notch patterns let each joint roll about x and
   about y. The hinges are ordered x, y at disk ``j`` and y, x at disk ``j + 1``: with this
   palindromic order a k = 1 chain bends in any plane exactly (no twist); for k < 1 a bend out of
-  the notch planes carries the small twist of a Cardan joint (see the README).
+  the notch planes carries the small twist of a Cardan joint (measured in ``docs/validation.md``).
 * **Contraction** is an axial slide along the line of centres with a spring (the notch bridges)
   and a stiff hard stop at ``contraction_ratio`` of the centre distance.
 * **Stiffness of one joint is split between its two hinges** in proportion to their share of the

@@ -6,12 +6,13 @@ self-similarly with the reduction ratio: ``x_n = x_0 * k**n``. That keeps every 
 chain a scaled copy of the first one, which is what makes the embodied curve an exact
 logarithmic spiral (k < 1) or circle (k = 1) under the ``uniform`` stiffness law.
 
-Choices where the paper is silent or inconsistent (documented here and in the README):
+Choices where the paper is silent or inconsistent (documented here; measurements in
+``docs/model.md``):
 
 * **Number of disks and rolling radius.** The tube of disk ``n`` spans ``2 r_n`` along the axis
   (tangent rolling circles), so the length is ``2 r_0 (1 - k**N) / (1 - k)``. For the SECR,
   ``N = 10`` and ``r_0 = 21.5 mm`` give 248.6 mm (paper: 248 mm) and an outer radius tapering
-  from 22 mm to ``22 * 0.87**9 = 6.1 mm`` (paper: 22 -> 6 mm). The paper's 5.24 degree slant
+  from 22 mm to ``22 * 0.87**9 = 6.28 mm`` (paper: 22 -> 6 mm). The paper's 5.24 degree slant
   angle would taper 22 mm only to about 10.7 mm over 248 mm; we follow the 22 -> 6 mm taper, which
   the geometric disk sequence implies. For the CCECR, ``N = 10`` disks of rolling radius 10 mm
   give 200 mm with the 15 mm tube radius.

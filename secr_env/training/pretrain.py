@@ -1,8 +1,8 @@
 """Warm start from the scripted grasp: behaviour cloning of the actor, Monte-Carlo value targets.
 
-Pure RL on ``SECR-Grasp-v0`` finds no grasp within this machine's two-hour budget (README,
-"Training"): the hold reward only comes 3 s after the wrap that earns it, and random servo
-commands almost never wrap (0.05 success). :func:`pretrain_from_scripted` therefore runs the
+A warm start for RL on the grasp task, whose sparse hold reward only comes 3 s after the
+wrap that earns it (results with and without it: ``docs/training.md``,
+``docs/grasp-physics.md``). :func:`pretrain_from_scripted` runs the
 scripted grasp (:class:`~secr_env.policies.scripted.TunedGraspPolicy`, one tuned level per
 object) for some episodes of :func:`secr_env.policies.run_episode` and, before RL starts:
 
