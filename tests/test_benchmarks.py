@@ -179,3 +179,17 @@ def test_servo_response_compares_the_ideal_and_the_two_pole_servo(tmp_path):
     # the ideal servo's spikes against the lagged servo's smooth tension (docs/grasp-physics.md)
     assert r["ideal/noise"]["tension_max_n"] > 5 * r["servo/noise"]["tension_max_n"]
     assert r["servo/noise"]["slack_fraction"] == 0.0
+
+
+def test_grasp_design_grid_counts_every_cell(tmp_path):
+    import grasp_design_grid
+
+    out = tmp_path / "g.json"
+    argv = ["--law", "uniform", "--object", "duster", "--x", "0.06", "--z", "0.39,0.2"]
+    argv += ["--levels", "0.2", "--episodes", "1", "--json", str(out)]
+    assert grasp_design_grid.main(argv) == 0
+    rows = json.loads(out.read_text())
+    assert [(r["z_m"], r["episodes"]) for r in rows] == [(0.39, 1), (0.2, 1)]
+    # the duster's tuned pose holds; 190 mm lower, below the arm's tip, nothing is held
+    assert rows[0]["held"] == 1 and rows[1]["held"] == 0
+    assert grasp_design_grid.main(["--levels", "3"]) == 2

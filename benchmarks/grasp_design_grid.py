@@ -1,0 +1,93 @@
+"""Grid search of a grasp design: where the object sits and how far the bend servo pulls.
+
+For one robot (``--env``), stiffness law (``--law``) and object, every cell of the grid
+(object centre ``x`` and ``z`` in m, world frame, y = 0; bend ``level`` in [-1, 1]) runs the
+open-loop grasp (:class:`secr_env.policies.GraspPolicy` with that level) on seeds
+``--seed .. --seed + N - 1`` and counts the objects held at the end. Prints one line per cell
+and the best cells; ``--json`` writes them all (atomically).
+
+    PYTHONPATH=. python benchmarks/grasp_design_grid.py --env SECR-Grasp-v0 --law material \\
+        --object box --x 0.05,0.06,0.07 --z 0.30,0.33,0.36,0.39 --levels 0,0.2,0.4,0.6 \\
+        --episodes 4
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import sys
+from typing import Any
+
+import gymnasium as gym
+
+import secr_env  # noqa: F401
+from secr_env._io import write_text_atomic
+from secr_env.policies import GraspPolicy, run_episode
+from secr_env.tasks.grasp import OBJECTS
+
+
+def run_grid(
+    env_id: str,
+    law: str,
+    obj: str,
+    xs: list[float],
+    zs: list[float],
+    levels: list[float],
+    episodes: int,
+    seed: int,
+) -> list[dict[str, Any]]:
+    """Held count of every cell (see the module docstring), in grid order."""
+    env = gym.make(env_id, object=obj, robot={"stiffness_law": law})
+    task = env.unwrapped.task
+    rows = []
+    try:
+        for x, z, level in itertools.product(xs, zs, levels):
+            task.nominal[obj] = (x, 0.0, z)
+            policy = GraspPolicy(level=level)
+            held = sum(run_episode(env, policy, seed=seed + i).success for i in range(episodes))
+            rows.append({"x_m": x, "z_m": z, "level": level, "held": held, "episodes": episodes})
+            print(f"{obj} x {x:.3f} z {z:.3f} level {level:+.2f}: {held}/{episodes}", flush=True)
+    finally:
+        env.close()
+    return rows
+
+
+def _floats(text: str) -> list[float]:
+    return [float(v) for v in text.split(",") if v]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--env", default="SECR-Grasp-v0")
+    ap.add_argument("--law", choices=("uniform", "material"), default="material")
+    ap.add_argument("--object", choices=OBJECTS, default="box")
+    ap.add_argument("--x", default="0.05,0.06,0.07", help="object centre x values, m")
+    ap.add_argument("--z", default="0.33,0.36,0.39", help="object centre z values, m")
+    ap.add_argument("--levels", default="0,0.2,0.4", help="bend levels in [-1, 1]")
+    ap.add_argument("--episodes", type=int, default=4)
+    ap.add_argument("--seed", type=int, default=1000)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args(argv)
+    try:
+        xs, zs, levels = _floats(args.x), _floats(args.z), _floats(args.levels)
+    except ValueError as exc:
+        print(f"secr-env: error: {exc}", file=sys.stderr)
+        return 2
+    if args.episodes < 1 or not (xs and zs and levels) or any(abs(v) > 1 for v in levels):
+        print(
+            "secr-env: error: --episodes must be >= 1, --x/--z/--levels non-empty, "
+            "levels in [-1, 1]",
+            file=sys.stderr,
+        )
+        return 2
+    rows = run_grid(args.env, args.law, args.object, xs, zs, levels, args.episodes, args.seed)
+    best = sorted(rows, key=lambda r: -r["held"])[:5]
+    print("best:", ", ".join(f"({r['x_m']}, {r['z_m']}, {r['level']}): {r['held']}" for r in best))
+    if args.json:
+        write_text_atomic(args.json, json.dumps(rows, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
