@@ -104,13 +104,15 @@ def test_dense_terms_along_the_scripted_grasp(box_env):
     assert touched and wrapped and info["is_success"]
 
 
-def test_dense_terms_default_to_off():
+def test_dense_term_defaults():
+    """reach, wrap and motion are on by default (weights 0.1, 0.2, 0.1), effort is off."""
     env = gym.make("SECR-Grasp-v0")
     _, info = env.reset(seed=0)
     _, _, _, _, info = env.step(np.zeros(3, dtype=np.float32))
-    for name in ("reach", "wrap", "motion", "effort"):
-        assert info[f"reward_{name}"] == 0.0
-    assert info["arm_gap"] > 0.0  # measured even when not rewarded
+    assert info["arm_gap"] > 0.0
+    assert info["reward_reach"] == pytest.approx(-0.1 * min(info["arm_gap"] / REACH_SCALE_M, 1))
+    assert info["reward_effort"] == 0.0
+    assert info["reward_wrap"] == 0.0  # nothing near the object yet
     env.close()
 
 

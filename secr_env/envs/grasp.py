@@ -56,14 +56,14 @@ class GraspEnv(RollingDiskEnv):
     The terms lead from reaching to wrapping to holding; each is in ``info`` as
     ``reward_<name>`` and they sum to the reward (weights ``w_<name>``, default in brackets):
 
-    * ``reach = -w_reach * min(gap / 0.05 m, 1)`` [0]: ``gap`` is the smallest distance from a
+    * ``reach = -w_reach * min(gap / 0.05 m, 1)`` [0.1]: ``gap`` is the smallest distance from a
       disk's rim to the object's bounding box (``info["arm_gap"]``, m), 0 when touching.
     * ``contact = w_contact * min(contacts, 20) / 20`` [0.1]: robot-object contacts.
-    * ``wrap = w_wrap * min(angle / pi, 1)`` [0]: the angle about the object's centre, in the
+    * ``wrap = w_wrap * min(angle / pi, 1)`` [0.2]: the angle about the object's centre, in the
       bending plane, spanned by the disks within 5 mm of its box (``info["wrap_angle"]``, rad).
     * ``drop = -w_drop * displacement / 0.03 m`` [1] after release (displacement = distance of
       the object from where it was released).
-    * ``motion = -w_motion * min(object speed / 0.1 m/s, 1)`` [0]: keep the object still.
+    * ``motion = -w_motion * min(object speed / 0.1 m/s, 1)`` [0.1]: keep the object still.
     * ``held = w_held`` [1] per step while held after release.
     * ``effort = -w_effort * sum(tendon tensions) / (3 * max tension)`` [0]: tendon effort.
     * ``control`` [0.01] as in BendEnv.
@@ -86,9 +86,9 @@ class GraspEnv(RollingDiskEnv):
         w_drop: float = 1.0,
         w_held: float = 1.0,
         w_control: float = 0.01,
-        w_reach: float = 0.0,
-        w_wrap: float = 0.0,
-        w_motion: float = 0.0,
+        w_reach: float = 0.1,
+        w_wrap: float = 0.2,
+        w_motion: float = 0.1,
         w_effort: float = 0.0,
         robot: dict[str, Any] | None = None,
         observation: str = "full",
