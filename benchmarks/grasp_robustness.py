@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
@@ -160,8 +161,14 @@ def main(argv: list[str] | None = None) -> int:
                             (env_id, obj, args.episodes, args.seed, 0.0, off, False, env_kwargs)
                             + (args.policy,)
                         )
-    with ProcessPoolExecutor(args.jobs) as pool:
-        results = list(pool.map(run_cell, *zip(*cells, strict=True)))
+    if args.jobs == 1:
+        results = [run_cell(*cell) for cell in cells]
+    else:
+        # spawn, not fork: a process that has run MuJoCo's thread pools (mujoco.batch) must
+        # not be forked (its children crash joining threads that do not exist in them).
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(args.jobs, mp_context=ctx) as pool:
+            results = list(pool.map(run_cell, *zip(*cells, strict=True)))
     for r in results:
         cone = r.get("cone_limit_fraction")
         extra = f"  cone-limit {cone:.3f}" if cone is not None else ""
