@@ -164,7 +164,7 @@ class TunedGraspPolicy:
 
 
 @dataclass(frozen=True)
-class ClosedLoopGraspPolicy:
+class ClosedLoopGraspPolicy(TunedGraspPolicy):
     """The tuned grasp of ``info["object"]``, steered across the bending plane towards the
     object with the contraction servos (closed loop on the object's position).
 
@@ -183,28 +183,17 @@ class ClosedLoopGraspPolicy:
         steer_m: object offset (m) that commands one contraction servo's full travel (> 0).
     """
 
-    variant: str = "secr"
     steer_m: float = 0.008
 
     def __post_init__(self) -> None:
-        if self.variant not in GRASP_DESIGNS:
-            raise ValueError(f"invalid variant={self.variant!r}: allowed {sorted(GRASP_DESIGNS)}")
+        super().__post_init__()
         if not (isinstance(self.steer_m, (int, float)) and 0.0 < self.steer_m < 1.0):
             raise ValueError(f"invalid steer_m={self.steer_m!r}: allowed a length in (0, 1) m")
-
-    @classmethod
-    def for_env(cls, env: Any) -> ClosedLoopGraspPolicy:
-        """The policy for the robot of grasp environment ``env`` (a gymnasium env)."""
-        return cls(env.unwrapped.params.family)
-
-    def reset(self) -> None:
-        """Nothing to reset (every step reads the object from ``info``)."""
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         """The steered grasp action (float32, shape (3,)) for the step's ``info``: reads
         ``time`` (s), ``object`` and ``object_pos`` (m)."""
-        script = GraspPolicy.for_object(str(info["object"]), self.variant)
-        bend = float(script.action_at(float(info["time"]))[0])
+        bend = float(super().act(obs, info)[0])  # the tuned grasp's bend command
         d = min(max(float(info["object_pos"][1]) / self.steer_m, -1.0), 1.0)
         # -1 is a servo at rest: the servo on the object's side pulls by |d| of its travel.
         return _command(bend, REST + max(-d, 0.0), REST + max(d, 0.0))

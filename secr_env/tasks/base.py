@@ -235,10 +235,14 @@ class Task:
         return {
             "is_success": success,
             "tip_pos": s.site_xpos[ids, self.idx.tip_site],
-            "length": self.idx.rest_length_m + row_sums(s.qpos[ids][:, self.idx.slide_qpos]),
+            "length": self.length_m(ids, s),
             "sim_unstable": unstable,
             "time": s.time[ids],
         }
+
+    def length_m(self, ids: np.ndarray, s: BatchState) -> np.ndarray:
+        """Backbone length of worlds ``ids``, m, (n,): the rest length less the contraction."""
+        return self.idx.rest_length_m + row_sums(s.qpos[ids][:, self.idx.slide_qpos])
 
     def _obs(
         self,

@@ -322,9 +322,7 @@ class GraspTask(Task):
         self._disk_radius = model.geom_size[model.body_geomadr[idx.disk_body], 0].copy()
         self._max_tension = idx.params.max_tendon_tension_n()
         self._robot_geoms = np.zeros(model.ngeom, dtype=bool)
-        for b in range(model.nbody):
-            if model.body(b).name.startswith("disk_"):
-                self._robot_geoms[model.body_geomadr[b]] = True
+        self._robot_geoms[model.body_geomadr[idx.disk_body]] = True
 
         def sensor_adr(partner: str) -> np.ndarray:
             names = [nm.object_contact_sensor(n, partner) for n in OBJECTS]

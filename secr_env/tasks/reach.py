@@ -178,9 +178,7 @@ class ContractTask(Task):
         self.target_length[i] = ws.length[int(rng.integers(len(ws.length)))]
 
     def _measure(self, ids: np.ndarray, s: BatchState) -> dict[str, Any]:
-        length = self.idx.rest_length_m + np.ascontiguousarray(
-            s.qpos[ids][:, self.idx.slide_qpos]
-        ).sum(axis=1)
+        length = self.length_m(ids, s)
         return {"length": length, "err": np.abs(length - self.target_length[ids])}
 
     def _terms(
