@@ -24,7 +24,10 @@ def env(request):
 
 def test_all_ids_registered():
     tasks = ("Bend", "Contract", "Grasp")
-    assert set(IDS) == {f"{robot}-{task}-v0" for robot in ("SECR", "CCECR") for task in tasks}
+    full = {f"{robot}-{task}-v0" for robot in ("SECR", "CCECR") for task in tasks}
+    planar = {f"{robot}Planar-{task}-v0" for robot in ("SECR", "CCECR") for task in tasks[::2]}
+    assert set(IDS) == full | planar
+    assert set(secr_env.env_ids(planar=False)) == full
     for i in IDS:
         assert gym.spec(i).max_episode_steps > 0
 
@@ -59,7 +62,21 @@ def test_spaces_and_observation(env):
                 break
     h = np.array(history)
     constant = np.flatnonzero(np.ptp(h, axis=0) == 0)
-    assert constant.size == 0, f"constant observation element(s) {constant}"
+    expected: list[int] = []
+    if "Planar" in env.spec.id:
+        # The fast model moves in the x-z plane and cannot contract: exactly the out-of-plane
+        # entries and the contraction tendons' lengths stay constant.
+        layout = env.unwrapped.observation_layout
+        expected = [layout.slice("tendon_length_m").start + i for i in (1, 2)]
+        for name in (
+            "tip_pos_world_m",
+            "tip_axis_world",
+            "target_pos_world_m",
+            "target_minus_tip_m",
+        ):
+            if name in layout.names:
+                expected.append(layout.slice(name).start + 1)  # world y
+    assert constant.tolist() == sorted(expected), f"constant observation element(s) {constant}"
 
 
 def test_reward_is_sum_of_terms_and_info_is_copied(env):
@@ -344,8 +361,9 @@ def test_env_id_table():
 
     assert env_id("ccecr_full", "Grasp") == "CCECR-Grasp-v0"
     assert {env_id(v, t) for v in ("secr", "ccecr") for t in ("Bend", "Contract", "Grasp")} == set(
-        env_ids()
+        env_ids(planar=False)
     )
-    for bad in (("octopus", "Bend"), ("secr", "Swim")):
+    assert env_id("secr_planar", "Grasp") == "SECRPlanar-Grasp-v0"
+    for bad in (("octopus", "Bend"), ("secr", "Swim"), ("secr_planar", "Contract")):
         with pytest.raises(ValueError, match="invalid"):
             env_id(*bad)

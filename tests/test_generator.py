@@ -20,11 +20,19 @@ GOLDEN = Path(__file__).parent / "golden"
 def _robot_counts(p):
     nj = p.n_joints
     axes = 2 if p.rolling_axes == "two" else 1
-    return {"hinges": 2 * axes * nj, "slides": nj, "eq": axes * nj, "bodies": 1 + p.n_disks + nj}
+    slides = nj if p.contraction_joints else 0
+    return {
+        "hinges": 2 * axes * nj,
+        "slides": slides,
+        "eq": axes * nj,
+        "bodies": 1 + p.n_disks + nj,
+    }
 
 
-@pytest.mark.parametrize("variant", ["secr", "ccecr", "ccecr_full"])
-@pytest.mark.parametrize("overrides", [{}, {"rolling_axes": "one"}, {"n_disks": 6}])
+@pytest.mark.parametrize("variant", ["secr", "ccecr", "ccecr_full", "secr_planar"])
+@pytest.mark.parametrize(
+    "overrides", [{}, {"rolling_axes": "one"}, {"n_disks": 6}, {"contraction_joints": False}]
+)
 def test_element_counts_follow_from_parameters(variant, overrides):
     p = preset(variant, **overrides)
     m = build_model(p, scene=False)
@@ -126,10 +134,12 @@ def _analytic_3d(p, theta, plane_deg):
     return np.stack([c[:, 0] * np.cos(phi), c[:, 0] * np.sin(phi), c[:, 1]], axis=1)
 
 
-@pytest.mark.parametrize("variant", ["secr", "ccecr"])
+@pytest.mark.parametrize("variant", ["secr", "ccecr", "secr_planar", "ccecr_planar"])
 @pytest.mark.parametrize("theta_deg", [-20.0, 5.0, 25.0, 45.0])
 @pytest.mark.parametrize("axes", ["two", "one"])
 def test_forward_kinematics_in_notch_plane_equals_analytic(variant, theta_deg, axes, make_sim):
+    if variant.endswith("_planar") and axes == "two":
+        pytest.skip("the fast model has one rolling axis")
     sim = make_sim(variant, rolling_axes=axes)
     theta = np.radians(theta_deg)
     sim.idx.set_rolling_angles(sim.data, np.full(sim.params.n_joints, theta))
@@ -173,17 +183,20 @@ def _settle_with_bend(sim, fraction, seconds=20.0):
     assert sim.warnings() == 0
 
 
-@pytest.mark.parametrize("variant", ["secr", "ccecr"])
+@pytest.mark.parametrize("variant", ["secr", "ccecr", "secr_planar", "ccecr_planar"])
 @pytest.mark.parametrize("fraction", [0.3, 0.7])
 def test_quasi_static_uniform_bending_follows_analytic_curve(variant, fraction, make_sim):
     sim = make_sim(variant, stiffness_law="uniform", gravity=False)
     _settle_with_bend(sim, fraction)
     theta = sim.idx.rolling_angles(sim.data)[:, -1]
     assert np.ptp(theta) < 1e-4  # equal rolling angles, rad
-    assert abs(sim.idx.rolling_angles(sim.data)[:, 0]).max() < 1e-9  # no out-of-plane roll
+    if len(sim.idx.axes) == 2:
+        assert abs(sim.idx.rolling_angles(sim.data)[:, 0]).max() < 1e-9  # no out-of-plane roll
     p = sim.params
     r = p.rolling_radii_m()
-    dist = np.array(p.center_distances_m()) - sim.idx.contraction(sim.data)
+    dist = np.array(p.center_distances_m())
+    if p.contraction_joints:
+        dist = dist - sim.idx.contraction(sim.data)
     c = an.chain_centers(r, theta.mean(), base_center=(0.0, r[0]), distances=dist)
     got = sim.idx.disk_centers(sim.data)
     # 0.1 mm: the bound for the quasi-static shape.
@@ -281,7 +294,7 @@ def test_stands_under_gravity_in_scene(make_sim):
     assert np.abs(sim.data.qvel).max() < 1e-2
 
 
-@pytest.mark.parametrize("variant", ["secr", "ccecr", "ccecr_full"])
+@pytest.mark.parametrize("variant", ["secr", "ccecr", "ccecr_full", "secr_planar", "ccecr_planar"])
 def test_random_full_range_commands_are_stable(variant, make_sim):
     sim = make_sim(variant, scene=True)
     rng = np.random.default_rng(0)

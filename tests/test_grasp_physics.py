@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import secr_env  # noqa: F401
-from secr_env.policies import GraspPolicy
+from secr_env.policies import ClosedLoopGraspPolicy, GraspPolicy, NoisyPolicy, run_episode
 from secr_env.tasks.grasp import OBJECTS
 
 NOISE_SEED = 12345  # as benchmarks/grasp_robustness.py: every model variant sees one noise
@@ -97,17 +97,18 @@ def test_clamped_wrapped_object_does_not_creep_under_noise(env_id, obj):
     assert quiet > 0 and touching / 500 >= 0.5 * quiet / 50, (touching, quiet)
 
 
+@pytest.mark.parametrize("obj", OBJECTS)
 @pytest.mark.parametrize("env_id, seeds", [("SECR-Grasp-v0", 20), ("CCECR-Grasp-v0", 10)])
-def test_scripted_grasp_survives_command_noise(env_id, seeds):
-    """CI-sized robustness: seeds 200.. x 4 objects, noise std 0.03 on all three servos.
-    Target >= 0.90 (the ideal servo with soft contacts held 0 of 80 for either robot). The
-    issue's 20 seeds for the SECR; 10 for the CCECR, which holds 0.99-1.00 over 100 held-out
-    seeds, to keep the suite short."""
-    variant = "ccecr" if env_id.startswith("CCECR") else "secr"
-    env = {obj: gym.make(env_id, object=obj) for obj in OBJECTS}
-    held = sum(
-        bool(_scripted(env[obj], obj, variant, seed, noise=0.03)["is_success"])
-        for obj in OBJECTS
-        for seed in range(200, 200 + seeds)
-    )
-    assert held >= 0.9 * 4 * seeds, held
+def test_closed_loop_grasp_survives_command_noise(env_id, seeds, obj):
+    """CI-sized robustness of the scripted grasp (closed loop on the object's position):
+    seeds 200.. per object, noise std 0.03 on all three servos. Target >= 0.90 per object (the
+    ideal servo with soft contacts held 0 of 80 for either robot). The issue's 20 seeds for the
+    SECR; 10 for the CCECR, which holds 0.99-1.00 over 100 held-out seeds, to keep the suite
+    short. One case per object so that they run in parallel."""
+    env = gym.make(env_id, object=obj)
+    policy = ClosedLoopGraspPolicy.for_env(env)
+    held = 0
+    for seed in range(200, 200 + seeds):
+        noisy = NoisyPolicy(policy, 0.03, np.random.default_rng([NOISE_SEED, seed]))
+        held += bool(run_episode(env, noisy, seed=seed).success)
+    assert held >= 0.9 * seeds, held

@@ -56,7 +56,8 @@ def test_wheel_installs_and_generates_both_robots(tmp_path):
     )
     r = subprocess.run([str(py), "-c", script], capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.split() == ["secr", "6", "ccecr", "6", "6", "3"]  # two poles per servo
+    # two poles per servo; 6 full-model ids and 4 of the fast model
+    assert r.stdout.split() == ["secr", "6", "ccecr", "6", "10", "3"]
     out = tmp_path / "scene.xml"
     cli = env_dir / "bin" / "secr-env"
     r = subprocess.run(

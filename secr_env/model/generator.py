@@ -307,16 +307,19 @@ def add_robot(
                     arm,
                     limit_solref,
                 )
-            slide = roll.add_joint(
-                name=nm.contraction_slide(j), type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0.0, 0.0, 1.0]
-            )
-            slide.stiffness[0] = jp.axial_stiffness_n_m[j]
-            slide.damping[0] = p.damping_time_s * jp.axial_stiffness_n_m[j]
-            slide.armature = max(_SLIDE_ARMATURE_FRACTION * m_next, _SLIDE_ARMATURE_MIN_KG)
-            slide.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-            slide.range = [-jp.max_contraction_m[j], 0.0]
-            slide.solref_limit = list(solref)
-            slide.solimp_limit = list(_STOP_SOLIMP)
+            if p.contraction_joints:
+                slide = roll.add_joint(
+                    name=nm.contraction_slide(j),
+                    type=mujoco.mjtJoint.mjJNT_SLIDE,
+                    axis=[0.0, 0.0, 1.0],
+                )
+                slide.stiffness[0] = jp.axial_stiffness_n_m[j]
+                slide.damping[0] = p.damping_time_s * jp.axial_stiffness_n_m[j]
+                slide.armature = max(_SLIDE_ARMATURE_FRACTION * m_next, _SLIDE_ARMATURE_MIN_KG)
+                slide.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+                slide.range = [-jp.max_contraction_m[j], 0.0]
+                slide.solref_limit = list(solref)
+                slide.solimp_limit = list(_STOP_SOLIMP)
             disk = roll.add_body(name=nm.disk(n), pos=[0.0, 0.0, dist[j]])
             for ax in reversed(axes):
                 kb = k_theta * (1.0 + rho) / rho
@@ -432,6 +435,9 @@ def configure_options(spec: mujoco.MjSpec, p: RobotParams) -> None:
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
+    # A serial chain: MuJoCo's automatic choice goes sparse at nv >= 60 (the grasp scene), whose
+    # Newton solver is slower here than the dense one (docs/benchmarks.md).
+    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
     spec.option.gravity = [0.0, 0.0, -9.81 if p.gravity else 0.0]
 
 

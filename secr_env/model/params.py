@@ -84,6 +84,12 @@ class RobotParams:
     """Wedge angle of each notch = rolling angle at which it closes (joint limit), rad."""
     contraction_ratio: float = 0.1
     """Maximum axial shortening of a joint as a fraction of its centre distance (0..0.5)."""
+    contraction_joints: bool = True
+    """Whether each joint has its sprung contraction slide. ``False`` makes the tube rigid
+    along its axis (the joints only roll): 9 fewer degrees of freedom and stable at a 4 ms
+    timestep. The contraction tendons then cannot shorten the robot; with
+    ``rolling_axes="one"`` they lie on the bending plane's neutral axis and do nothing at all
+    (their servos still pull and report tension)."""
 
     # --- material -----------------------------------------------------------------------
     stiffness_law: StiffnessLaw = "material"
@@ -328,8 +334,9 @@ def _validate(p: RobotParams) -> None:
     _check_real(p, "tendon_damping_n_s_m", 0.0, 1e7, lo_open=False, unit="N.s/m")
     _check_real(p, "tendon_armature_kg", 0.0, 1e3, lo_open=False, unit="kg")
     _check_real(p, "timestep_s", 0.0, 0.02, unit="s")
-    if not isinstance(p.gravity, bool):
-        _fail("gravity", p.gravity, "True or False")
+    for flag in ("gravity", "contraction_joints"):
+        if not isinstance(getattr(p, flag), bool):
+            _fail(flag, getattr(p, flag), "True or False")
 
 
 PRESETS: dict[str, RobotParams] = {
@@ -346,6 +353,22 @@ PRESETS: dict[str, RobotParams] = {
 }
 PRESETS["ccecr_full"] = PRESETS["ccecr"].replace(name="ccecr_full", contraction_end="tip")
 
+#: The fast model for RL (``*_planar`` presets): one rolling axis, no contraction slides and a
+#: 4 ms timestep (the control rate stays 50 Hz). Exact in its bending plane; it cannot bend out
+#: of the plane or contract. Without the slides' axial compliance the stiff tendon chattered
+#: against the closing notches of the CCECR (up to 6 rad/s step to step, at 2 ms too); 0.05 kg
+#: of tendon armature (a small part of a geared servo's reflected inertia, which is of the order
+#: of kilograms along the tendon) settles it, and is safe here because the planar model has no
+#: contraction (see ``tendon_armature_kg``).
+PLANAR = {
+    "rolling_axes": "one",
+    "contraction_joints": False,
+    "timestep_s": 0.004,
+    "tendon_armature_kg": 0.05,
+}
+PRESETS["secr_planar"] = PRESETS["secr"].replace(name="secr_planar", **PLANAR)
+PRESETS["ccecr_planar"] = PRESETS["ccecr"].replace(name="ccecr_planar", **PLANAR)
+
 
 def robot_family(k: float) -> str:
     """``"secr"`` for a log-spiral robot (k < 1), ``"ccecr"`` for constant curvature (k = 1):
@@ -354,10 +377,12 @@ def robot_family(k: float) -> str:
 
 
 def preset(variant: str, **overrides: Any) -> RobotParams:
-    """Parameters of a named preset (``"secr"``, ``"ccecr"``, ``"ccecr_full"``) with overrides.
+    """Parameters of a named preset (``"secr"``, ``"ccecr"``, ``"ccecr_full"``,
+    ``"secr_planar"``, ``"ccecr_planar"``) with overrides.
 
     ``ccecr_full`` is the CCECR with both contraction tendons running to the tip (the paper's
-    full-length contraction, Fig. 7(b)); ``ccecr`` contracts the lower half (Fig. 7(a)).
+    full-length contraction, Fig. 7(b)); ``ccecr`` contracts the lower half (Fig. 7(a)). The
+    ``*_planar`` presets are the fast model (:data:`PLANAR`).
     """
     key = variant.lower().replace("-", "_")
     if key not in PRESETS:

@@ -31,7 +31,7 @@ class RobotIndex:
     hinge_a_dof: np.ndarray
     hinge_b_dof: np.ndarray
     slide_qpos: np.ndarray
-    """(J,) qpos addresses of the contraction slides."""
+    """(J,) qpos addresses of the contraction slides ((0,) without contraction joints)."""
     slide_dof: np.ndarray
     radius_ratio: np.ndarray
     """(J,) r_j / r_{j+1}."""
@@ -63,7 +63,8 @@ class RobotIndex:
 
         a_ids = np.array([[jid(nm.roll_hinge(j, ax, "a")) for ax in axes] for j in range(nj)])
         b_ids = np.array([[jid(nm.roll_hinge(j, ax, "b")) for ax in axes] for j in range(nj)])
-        s_ids = np.array([jid(nm.contraction_slide(j)) for j in range(nj)])
+        n_slides = nj if params.contraction_joints else 0
+        s_ids = np.array([jid(nm.contraction_slide(j)) for j in range(n_slides)], dtype=int)
         r = np.array(params.rolling_radii_m())
         actuator = np.array([model.actuator(a).id for a in nm.ACTUATORS])
         pole2 = np.array([model.actuator(a).id for a in nm.SERVO_POLE2_ACTUATORS])
@@ -105,7 +106,8 @@ class RobotIndex:
         return data.qvel[self.hinge_a_dof] + data.qvel[self.hinge_b_dof]
 
     def contraction(self, data: mujoco.MjData) -> np.ndarray:
-        """Axial shortening of every joint (>= 0 when contracted), m, shape (J,)."""
+        """Axial shortening of every joint (>= 0 when contracted), m, shape (J,) (shape (0,)
+        without contraction joints)."""
         return -data.qpos[self.slide_qpos]
 
     def contraction_rates(self, data: mujoco.MjData) -> np.ndarray:

@@ -114,9 +114,9 @@ class ObservationLayout:
 def robot_layout(params: RobotParams, idx: RobotIndex) -> ObservationLayout:
     """The robot state that every environment observes first (SI units, world frame)."""
     na = len(idx.axes) * params.n_joints
-    nj = params.n_joints
+    nj = params.n_joints if params.contraction_joints else 0
     ang = 1.2 * params.notch_angle_rad
-    con = np.array(params.max_contraction_m()) * 1.2
+    con = np.array(params.max_contraction_m()[:nj]) * 1.2
     return ObservationLayout(
         (
             field("rolling_angle_rad", -ang, ang, na),

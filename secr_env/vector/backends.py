@@ -294,6 +294,11 @@ class WarpBackend(PhysicsBackend):
         types = mjw._src.types  # noqa: SLF001 - the contact kinds get_data_into exports
         self._exported_contacts = int(types.ContactType.CONSTRAINT | types.ContactType.PASSIVE)
         self.device = wp.get_device(device)
+        # Our models ask C MuJoCo for dense Jacobians (faster for the serial chain); MuJoCo
+        # Warp allows dense only up to nv = 60, so these worlds (and their serial fallback)
+        # use MuJoCo's automatic choice.
+        for sim in sims:
+            sim.model.opt.jacobian = int(mujoco.mjtJacobian.mjJAC_AUTO)
         m0, d0 = sims[0].model, sims[0].data
         k = len(sims)
         self._k = k

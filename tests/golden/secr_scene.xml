@@ -1,8 +1,8 @@
-<!-- mujoco 4.0.1 -->
+<!-- mujoco 4.1.0 -->
 <mujoco model="secr_scene">
   <compiler angle="radian"/>
 
-  <option impratio="10" integrator="implicitfast" cone="elliptic"/>
+  <option impratio="10" integrator="implicitfast" cone="elliptic" jacobian="dense"/>
 
   <size nkey="1"/>
 
@@ -21,22 +21,22 @@
   </asset>
 
   <worldbody>
-    <geom name="floor" size="1 1 0.05" type="plane" material="floor_material"/>
-    <geom name="gantry_post" size="0.015 0.015 0.25" pos="-0.22 0 0.25" type="box" contype="0" conaffinity="0" material="frame_material"/>
-    <geom name="gantry_beam" size="0.125 0.015 0.012" pos="-0.11 0 0.5" type="box" contype="0" conaffinity="0" material="frame_material"/>
+    <geom name="floor" size="1 1 0.05" type="plane" solref="0.004" material="floor_material"/>
+    <geom name="gantry_post" size="0.015 0.015 0.25" pos="-0.22 0 0.25" type="box" contype="0" conaffinity="0" solref="0.004" material="frame_material"/>
+    <geom name="gantry_beam" size="0.125 0.015 0.012" pos="-0.11 0 0.5" type="box" contype="0" conaffinity="0" solref="0.004" material="frame_material"/>
     <camera name="side_view" quat="0.707107 0.707107 0 0" pos="0 -0.9 0.3" fovy="35"/>
     <camera name="front_view" quat="0.5 0.5 0.5 0.5" pos="0.9 0 0.3" fovy="35"/>
     <camera name="perspective_view" quat="0.760081 0.525195 0.217543 0.314836" pos="0.6 -0.6 0.5" fovy="40"/>
     <light name="key_light" pos="0.4 -0.6 1.2" dir="-0.259161 0.431934 -0.863868"/>
     <light name="fill_light" castshadow="false" pos="-0.6 0.4 1" dir="0.431934 -0.259161 -0.863868" diffuse="0.3 0.3 0.3"/>
     <body name="mount" pos="0 0 0.46">
-      <geom name="servo_box" size="0.035 0.035 0.02" pos="0 0 0.02" type="box" contype="0" conaffinity="0" material="frame_material"/>
+      <geom name="servo_box" size="0.035 0.035 0.02" pos="0 0 0.02" type="box" contype="0" conaffinity="0" solref="0.004" material="frame_material"/>
       <site name="mount_origin" size="0.003"/>
       <body name="robot_base" quat="0 1 0 0">
         <site name="base" size="0.002" rgba="0.2 0.2 0.2 0.5"/>
         <body name="disk_00" pos="0 0 0.0215">
           <inertial pos="0 0 0" mass="0.0493476" diaginertia="1.42687e-05 1.42687e-05 1.333e-05"/>
-          <geom name="disk_00_shell" size="0.022 0.0172" type="cylinder" condim="6" friction="0.8 0.0022 0.011" rgba="0.93 0.55 0.18 1" mass="0"/>
+          <geom name="disk_00_shell" size="0.022 0.0172" type="cylinder" condim="6" friction="0.8 0.0044 0.022" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
           <site name="disk_00_center" size="0.00215" group="3" rgba="0.1 0.1 0.1 1"/>
           <site name="bend_hole_00" size="0.0005" pos="0.0176 0 0" group="4"/>
           <site name="contract_a_hole_00" size="0.0005" pos="0 0.0176 0" group="4"/>
@@ -50,7 +50,7 @@
               <inertial pos="0 0 0" mass="0.0324956" diaginertia="7.1118e-06 7.1118e-06 6.64396e-06"/>
               <joint name="roll_00_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.108381" range="-0.419999 0.419999" armature="1e-05" damping="0.0216762" axis="0 1 0" limited="true"/>
               <joint name="roll_00_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.108381" range="-0.419999 0.419999" armature="1e-05" damping="0.0216762" axis="1 0 0" limited="true"/>
-              <geom name="disk_01_shell" size="0.01914 0.014964" type="cylinder" condim="6" friction="0.8 0.001914 0.00957" rgba="0.93 0.55 0.18 1" mass="0"/>
+              <geom name="disk_01_shell" size="0.01914 0.014964" type="cylinder" condim="6" friction="0.8 0.003828 0.01914" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
               <site name="disk_01_center" size="0.0018705" group="3" rgba="0.1 0.1 0.1 1"/>
               <site name="bend_hole_01" size="0.0005" pos="0.015312 0 0" group="4"/>
               <site name="contract_a_hole_01" size="0.0005" pos="0 0.015312 0" group="4"/>
@@ -64,7 +64,7 @@
                   <inertial pos="0 0 0" mass="0.0213984" diaginertia="3.54467e-06 3.54467e-06 3.31149e-06"/>
                   <joint name="roll_01_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0713691" range="-0.419999 0.419999" armature="1e-05" damping="0.0142738" axis="0 1 0" limited="true"/>
                   <joint name="roll_01_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0713691" range="-0.419999 0.419999" armature="1e-05" damping="0.0142738" axis="1 0 0" limited="true"/>
-                  <geom name="disk_02_shell" size="0.0166518 0.0130187" type="cylinder" condim="6" friction="0.8 0.00166518 0.0083259" rgba="0.93 0.55 0.18 1" mass="0"/>
+                  <geom name="disk_02_shell" size="0.0166518 0.0130187" type="cylinder" condim="6" friction="0.8 0.00333036 0.0166518" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                   <site name="disk_02_center" size="0.00162733" group="3" rgba="0.1 0.1 0.1 1"/>
                   <site name="bend_hole_02" size="0.0005" pos="0.0133214 0 0" group="4"/>
                   <site name="contract_a_hole_02" size="0.0005" pos="0 0.0133214 0" group="4"/>
@@ -78,7 +78,7 @@
                       <inertial pos="0 0 0" mass="0.0140909" diaginertia="1.76674e-06 1.76674e-06 1.65052e-06"/>
                       <joint name="roll_02_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0469968" range="-0.419999 0.419999" armature="1e-05" damping="0.00939935" axis="0 1 0" limited="true"/>
                       <joint name="roll_02_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0469968" range="-0.419999 0.419999" armature="1e-05" damping="0.00939935" axis="1 0 0" limited="true"/>
-                      <geom name="disk_03_shell" size="0.0144871 0.0113263" type="cylinder" condim="6" friction="0.8 0.00144871 0.00724353" rgba="0.93 0.55 0.18 1" mass="0"/>
+                      <geom name="disk_03_shell" size="0.0144871 0.0113263" type="cylinder" condim="6" friction="0.8 0.00289741 0.0144871" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                       <site name="disk_03_center" size="0.00141578" group="3" rgba="0.1 0.1 0.1 1"/>
                       <site name="bend_hole_03" size="0.0005" pos="0.0115897 0 0" group="4"/>
                       <site name="contract_a_hole_03" size="0.0005" pos="0 0.0115897 0" group="4"/>
@@ -92,7 +92,7 @@
                           <inertial pos="0 0 0" mass="0.00927892" diaginertia="8.80579e-07 8.80579e-07 8.22652e-07"/>
                           <joint name="roll_03_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0309475" range="-0.419999 0.419999" armature="1e-05" damping="0.0061895" axis="0 1 0" limited="true"/>
                           <joint name="roll_03_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0309475" range="-0.419999 0.419999" armature="1e-05" damping="0.0061895" axis="1 0 0" limited="true"/>
-                          <geom name="disk_04_shell" size="0.0126037 0.00985384" type="cylinder" condim="6" friction="0.8 0.00126037 0.00630187" rgba="0.93 0.55 0.18 1" mass="0"/>
+                          <geom name="disk_04_shell" size="0.0126037 0.00985384" type="cylinder" condim="6" friction="0.8 0.00252075 0.0126037" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                           <site name="disk_04_center" size="0.00123173" group="3" rgba="0.1 0.1 0.1 1"/>
                           <site name="bend_hole_04" size="0.0005" pos="0.010083 0 0" group="4"/>
                           <body name="roll_04">
@@ -104,7 +104,7 @@
                               <inertial pos="0 0 0" mass="0.00611019" diaginertia="4.38899e-07 4.38899e-07 4.10027e-07"/>
                               <joint name="roll_04_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.020379" range="-0.419999 0.419999" armature="1e-05" damping="0.00407581" axis="0 1 0" limited="true"/>
                               <joint name="roll_04_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.020379" range="-0.419999 0.419999" armature="1e-05" damping="0.00407581" axis="1 0 0" limited="true"/>
-                              <geom name="disk_05_shell" size="0.0109653 0.00857284" type="cylinder" condim="6" friction="0.8 0.00109653 0.00548263" rgba="0.93 0.55 0.18 1" mass="0"/>
+                              <geom name="disk_05_shell" size="0.0109653 0.00857284" type="cylinder" condim="6" friction="0.8 0.00219305 0.0109653" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                               <site name="disk_05_center" size="0.0010716" group="3" rgba="0.1 0.1 0.1 1"/>
                               <site name="bend_hole_05" size="0.0005" pos="0.00877221 0 0" group="4"/>
                               <body name="roll_05">
@@ -116,7 +116,7 @@
                                   <inertial pos="0 0 0" mass="0.00402358" diaginertia="2.18756e-07 2.18756e-07 2.04366e-07"/>
                                   <joint name="roll_05_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0134197" range="-0.419999 0.419999" armature="1e-05" damping="0.00268393" axis="0 1 0" limited="true"/>
                                   <joint name="roll_05_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0134197" range="-0.419999 0.419999" armature="1e-05" damping="0.00268393" axis="1 0 0" limited="true"/>
-                                  <geom name="disk_06_shell" size="0.00953978 0.00745837" type="cylinder" condim="6" friction="0.8 0.000953978 0.00476989" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                  <geom name="disk_06_shell" size="0.00953978 0.00745837" type="cylinder" condim="6" friction="0.8 0.00190796 0.00953978" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                                   <site name="disk_06_center" size="0.000932296" group="3" rgba="0.1 0.1 0.1 1"/>
                                   <site name="bend_hole_06" size="0.0005" pos="0.00763182 0 0" group="4"/>
                                   <body name="roll_06">
@@ -128,7 +128,7 @@
                                       <inertial pos="0 0 0" mass="0.00264954" diaginertia="1.09033e-07 1.09033e-07 1.0186e-07"/>
                                       <joint name="roll_06_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.00883688" range="-0.419999 0.419999" armature="1e-05" damping="0.00176738" axis="0 1 0" limited="true"/>
                                       <joint name="roll_06_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.00883688" range="-0.419999 0.419999" armature="1e-05" damping="0.00176738" axis="1 0 0" limited="true"/>
-                                      <geom name="disk_07_shell" size="0.00829961 0.00648878" type="cylinder" condim="6" friction="0.8 0.000829961 0.0041498" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                      <geom name="disk_07_shell" size="0.00829961 0.00648878" type="cylinder" condim="6" friction="0.8 0.00165992 0.00829961" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                                       <site name="disk_07_center" size="0.000811098" group="3" rgba="0.1 0.1 0.1 1"/>
                                       <site name="bend_hole_07" size="0.0005" pos="0.00663968 0 0" group="4"/>
                                       <body name="roll_07">
@@ -140,7 +140,7 @@
                                           <inertial pos="0 0 0" mass="0.00174473" diaginertia="5.43442e-08 5.43442e-08 5.07693e-08"/>
                                           <joint name="roll_07_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.00581911" range="-0.419999 0.419999" armature="1e-05" damping="0.00116382" axis="0 1 0" limited="true"/>
                                           <joint name="roll_07_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.00581911" range="-0.419999 0.419999" armature="1e-05" damping="0.00116382" axis="1 0 0" limited="true"/>
-                                          <geom name="disk_08_shell" size="0.00722066 0.00564524" type="cylinder" condim="6" friction="0.8 0.000722066 0.00361033" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                          <geom name="disk_08_shell" size="0.00722066 0.00564524" type="cylinder" condim="6" friction="0.8 0.00144413 0.00722066" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                                           <site name="disk_08_center" size="0.000705655" group="3" rgba="0.1 0.1 0.1 1"/>
                                           <site name="bend_hole_08" size="0.0005" pos="0.00577653 0 0" group="4"/>
                                           <body name="roll_08">
@@ -152,7 +152,7 @@
                                               <inertial pos="0 0 0" mass="0.00114891" diaginertia="2.70863e-08 2.70863e-08 2.53045e-08"/>
                                               <joint name="roll_08_y_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0038319" range="-0.419999 0.419999" armature="1e-05" damping="0.000766381" axis="0 1 0" limited="true"/>
                                               <joint name="roll_08_x_b" solreflimit="0.01" solimplimit="0.95 0.99" stiffness="0.0038319" range="-0.419999 0.419999" armature="1e-05" damping="0.000766381" axis="1 0 0" limited="true"/>
-                                              <geom name="disk_09_shell" size="0.00628197 0.00491136" type="cylinder" condim="6" friction="0.8 0.000628197 0.00314099" rgba="0.93 0.55 0.18 1" mass="0"/>
+                                              <geom name="disk_09_shell" size="0.00628197 0.00491136" type="cylinder" condim="6" friction="0.8 0.00125639 0.00628197" solref="0.004" rgba="0.93 0.55 0.18 1" mass="0"/>
                                               <site name="disk_09_center" size="0.00061392" group="3" rgba="0.1 0.1 0.1 1"/>
                                               <site name="bend_hole_09" size="0.0005" pos="0.00502558 0 0" group="4"/>
                                               <site name="tip" size="0.003" pos="0 0 0.0061392" rgba="0.1 0.8 0.1 1"/>
@@ -192,7 +192,7 @@
   </contact>
 
   <tendon>
-    <spatial name="bend" width="0.001" rgba="0.85 0.1 0.1 1" springlength="0.221317">
+    <spatial name="bend" actuatorfrclimited="true" actuatorfrcrange="0 3.43233" width="0.001" rgba="0.85 0.1 0.1 1" springlength="0.221317">
       <site site="bend_hole_00"/>
       <site site="bend_hole_01"/>
       <site site="bend_hole_02"/>
@@ -204,13 +204,13 @@
       <site site="bend_hole_08"/>
       <site site="bend_hole_09"/>
     </spatial>
-    <spatial name="contract_a" width="0.001" rgba="0.1 0.3 0.9 1" springlength="0.105785">
+    <spatial name="contract_a" actuatorfrclimited="true" actuatorfrcrange="0 3.43233" width="0.001" rgba="0.1 0.3 0.9 1" springlength="0.105785">
       <site site="contract_a_hole_00"/>
       <site site="contract_a_hole_01"/>
       <site site="contract_a_hole_02"/>
       <site site="contract_a_hole_03"/>
     </spatial>
-    <spatial name="contract_b" width="0.001" rgba="0.1 0.6 0.9 1" springlength="0.105785">
+    <spatial name="contract_b" actuatorfrclimited="true" actuatorfrcrange="0 3.43233" width="0.001" rgba="0.1 0.6 0.9 1" springlength="0.105785">
       <site site="contract_b_hole_00"/>
       <site site="contract_b_hole_01"/>
       <site site="contract_b_hole_02"/>
@@ -240,24 +240,27 @@
   </equality>
 
   <actuator>
-    <general name="servo_bend" tendon="bend" ctrlrange="0 3.61117" ctrllimited="true" forcelimited="true" forcerange="0 3.43233" gear="-50" biastype="affine" gainprm="8" biasprm="-88.5267 -8 -0.04"/>
-    <general name="servo_contract_a" tendon="contract_a" ctrlrange="0 0.782699" ctrllimited="true" forcelimited="true" forcerange="0 3.43233" gear="-50" biastype="affine" gainprm="8" biasprm="-42.3142 -8 -0.04"/>
-    <general name="servo_contract_b" tendon="contract_b" ctrlrange="0 0.782699" ctrllimited="true" forcelimited="true" forcerange="0 3.43233" gear="-50" biastype="affine" gainprm="8" biasprm="-42.3142 -8 -0.04"/>
+    <general name="servo_bend" tendon="bend" ctrlrange="0 3.61117" ctrllimited="true" gear="-50" dyntype="filterexact" dynprm="0.07" biastype="affine" gainprm="14" biasprm="-88.5267 -8 -0.04"/>
+    <general name="servo_contract_a" tendon="contract_a" ctrlrange="0 0.782699" ctrllimited="true" gear="-50" dyntype="filterexact" dynprm="0.07" biastype="affine" gainprm="14" biasprm="-42.3142 -8 -0.04"/>
+    <general name="servo_contract_b" tendon="contract_b" ctrlrange="0 0.782699" ctrllimited="true" gear="-50" dyntype="filterexact" dynprm="0.07" biastype="affine" gainprm="14" biasprm="-42.3142 -8 -0.04"/>
+    <general name="servo_bend_pole2" tendon="bend" ctrlrange="0 3.61117" ctrllimited="true" gear="-50" dyntype="filterexact" dynprm="0.03" gainprm="-6"/>
+    <general name="servo_contract_a_pole2" tendon="contract_a" ctrlrange="0 0.782699" ctrllimited="true" gear="-50" dyntype="filterexact" dynprm="0.03" gainprm="-6"/>
+    <general name="servo_contract_b_pole2" tendon="contract_b" ctrlrange="0 0.782699" ctrllimited="true" gear="-50" dyntype="filterexact" dynprm="0.03" gainprm="-6"/>
   </actuator>
 
   <sensor>
 
     <tendonpos tendon="bend" name="bend_length"/>
 
-    <actuatorfrc actuator="servo_bend" name="servo_bend_torque"/>
+    <tendonactuatorfrc tendon="bend" name="bend_servo_torque"/>
 
     <tendonpos tendon="contract_a" name="contract_a_length"/>
 
-    <actuatorfrc actuator="servo_contract_a" name="servo_contract_a_torque"/>
+    <tendonactuatorfrc tendon="contract_a" name="contract_a_servo_torque"/>
 
     <tendonpos tendon="contract_b" name="contract_b_length"/>
 
-    <actuatorfrc actuator="servo_contract_b" name="servo_contract_b_torque"/>
+    <tendonactuatorfrc tendon="contract_b" name="contract_b_servo_torque"/>
     <framepos objtype="site" objname="tip" name="tip_pos_world"/>
     <framequat objtype="site" objname="tip" name="tip_quat_world"/>
   </sensor>
