@@ -74,7 +74,7 @@ def test_wrap_angle_is_the_span_of_the_near_disks(box_env, start_deg):
         dist = radii[k] + (0.012 if k < near else 0.06)
         xpos[0, u.idx.disk_body[k]] = _synthetic_state(angles[k : k + 1], dist, centre)[0]
     s = SimpleNamespace(xpos=xpos)
-    gap, wrap = task._arm_geometry(ids, s, centre[None], np.array([[1.0, 0, 0, 0]]))
+    gap, wrap = task._arm_geometry(ids, s, centre[None], np.eye(3).reshape(1, 9))
     assert wrap[0] == pytest.approx((near - 1) * step, abs=1e-9)
     assert 0.0 <= gap[0] <= WRAP_GAP_M
     task.half_extents[0] = u.model.geom_aabb[u.objects["box"].geom, 3:]

@@ -161,7 +161,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                 f"invalid action shape {a.shape}: allowed (3,) = [bending servo, "
                 "contraction servo A, contraction servo B]"
             )
-        if not np.all(np.isfinite(a)):
+        if not math.isfinite(a.sum()):  # NaN or inf anywhere make the sum non-finite
             raise ValueError(
                 f"invalid action {a.tolist()}: NaN or inf (allowed finite values, "
                 "clipped to [-1, 1])"
@@ -269,15 +269,9 @@ def _row(info: dict[str, Any]) -> dict[str, Any]:
     """World 0 of a task's batched ``info``, as Python scalars and fresh arrays."""
     out: dict[str, Any] = {}
     for key, value in info.items():
-        v = value[0]
-        if isinstance(v, np.ndarray):
-            out[key] = v.copy()
-        elif isinstance(v, np.bool_):
-            out[key] = bool(v)
-        elif isinstance(v, np.integer):
-            out[key] = int(v)
-        elif isinstance(v, np.floating):
-            out[key] = float(v)
+        if value.ndim == 1:
+            # .item(): numpy bool, integer and floating scalars become bool, int and float
+            out[key] = value.item(0) if value.dtype != object else value[0]
         else:
-            out[key] = v
+            out[key] = value[0].copy()
     return out

@@ -23,11 +23,18 @@ DENSE = (
     "qvel",
     "xpos",
     "xquat",
+    "xmat",
     "site_xpos",
     "site_xmat",
     "ten_length",
     "actuator_force",
 )
+
+
+_ARRAYS = DENSE[1:]  # the array fields (views of MjData for one world)
+_NO_GEOMS = np.zeros((0, 2), dtype=int)
+_NO_FORCES = np.zeros(0)
+_NO_GEOMS.flags.writeable = _NO_FORCES.flags.writeable = False
 
 
 @dataclass
@@ -37,7 +44,8 @@ class BatchState:
     Attributes:
         time: simulation time, s, (K,).
         qpos, qvel: (K, nq), (K, nv).
-        xpos, xquat: body frames in the world, (K, nbody, 3), (K, nbody, 4).
+        xpos, xquat, xmat: body frames in the world, (K, nbody, 3), (K, nbody, 4),
+            (K, nbody, 9) (row-major 3x3).
         site_xpos, site_xmat: site frames, (K, nsite, 3), (K, nsite, 9) (row-major 3x3).
         ten_length: tendon lengths, m, (K, ntendon).
         actuator_force: actuator forces (here joint torques, N m), (K, nu).
@@ -56,6 +64,7 @@ class BatchState:
     qvel: np.ndarray
     xpos: np.ndarray
     xquat: np.ndarray
+    xmat: np.ndarray
     site_xpos: np.ndarray
     site_xmat: np.ndarray
     ten_length: np.ndarray
@@ -90,16 +99,17 @@ class BatchState:
     @classmethod
     def from_data(cls, data: mujoco.MjData) -> BatchState:
         """One world (K = 1) from its ``MjData``: contacts from the contact list, no sensors."""
-        c = data.contact
         n = data.ncon
         if n:
+            c = data.contact
             adr = c.efc_address
-            geom = np.stack([c.geom1, c.geom2], axis=1)
+            geom = c.geom
             force = np.where(adr >= 0, data.efc_force[np.maximum(adr, 0)], 0.0)
         else:
-            geom, force = np.zeros((0, 2), dtype=int), np.zeros(0)
+            geom, force = _NO_GEOMS, _NO_FORCES
         return cls(
-            **{name: np.asarray(getattr(data, name))[None] for name in DENSE},
+            time=np.array([data.time]),
+            **{name: getattr(data, name)[None] for name in _ARRAYS},
             contact_world=np.zeros(n, dtype=int),
             contact_geom=geom,
             contact_normal_force=force,

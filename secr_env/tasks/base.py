@@ -38,7 +38,7 @@ def distance_m(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     BLAS ``dot`` and can round differently from a batch.
     """
     d = np.asarray(a, dtype=float) - b
-    return np.sqrt(np.sum(d * d, axis=-1))
+    return np.sqrt((d * d).sum(axis=-1))
 
 
 class Task:
@@ -87,6 +87,7 @@ class Task:
         #: Which index of the observation holds which quantity (robot part, then the task's).
         self.layout: ObservationLayout = robot + self._task_layout()
         self._low, self._high = self.layout.low, self.layout.high
+        self._reward_keys = tuple(f"reward_{name}" for name in self.REWARD_TERMS)
         self.last_action = np.full((self.k, 3), -1.0)
         self.prev_action = np.full((self.k, 3), -1.0)
 
@@ -178,18 +179,19 @@ class Task:
         self.prev_action[ids], self.last_action[ids] = self.last_action[ids], actions
         self._scene_changed(changed, s)
         m = self._measure(ids, s)
+        m["tension"] = self.idx.tensions_from_forces(s.actuator_force[ids])
         terms, success, terminated = self._terms(ids, s, m, unstable)
         change = self.last_action[ids] - self.prev_action[ids]
-        terms["control"] = -self.weights["control"] * np.sum(change**2, axis=1)
+        terms["control"] = -self.weights["control"] * (change * change).sum(axis=1)
+        any_unstable = bool(unstable.any())
         reward = np.zeros(len(ids))
-        ordered = {}
-        for name in self.REWARD_TERMS:
-            ordered[name] = np.where(unstable, 0.0, terms[name])
-            reward = reward + ordered[name]
         info = self._common_info(ids, s, unstable, success & ~unstable)
-        info.update({f"reward_{k}": v for k, v in ordered.items()})
+        for name, key in zip(self.REWARD_TERMS, self._reward_keys, strict=True):
+            term = np.where(unstable, 0.0, terms[name]) if any_unstable else terms[name]
+            reward = reward + term
+            info[key] = term
         info.update(self._task_info(ids, s, m))
-        obs = self._obs(ids, s, setpoints, m, unstable)
+        obs = self._obs(ids, s, setpoints, m, unstable if any_unstable else None)
         return obs, reward, terminated & ~unstable, info
 
     def observe(
@@ -198,10 +200,11 @@ class Task:
         """Observation (n, obs_dim) float32 and ``info`` of worlds ``ids`` without a step
         (after a reset): ``is_success`` False, no reward terms."""
         m = self._measure(ids, s)
+        m["tension"] = self.idx.tensions_from_forces(s.actuator_force[ids])
         none = np.zeros(len(ids), dtype=bool)
         info = self._common_info(ids, s, none, none.copy())
         info.update(self._task_info(ids, s, m))
-        return self._obs(ids, s, setpoints, m, none), info
+        return self._obs(ids, s, setpoints, m, None), info
 
     # --- subclass hooks ------------------------------------------------------------------
     def _task_layout(self) -> ObservationLayout:
@@ -211,7 +214,8 @@ class Task:
         """Record what the task needs from the worlds whose scene just changed."""
 
     def _measure(self, ids: np.ndarray, s: BatchState) -> dict[str, Any]:
-        """Quantities of worlds ``ids`` that the terms, observation and info share."""
+        """Quantities of worlds ``ids`` that the terms, observation and info share (the step
+        adds ``"tension"``, the tendon tensions, N, (n, 3))."""
         return {}
 
     def _terms(
@@ -250,12 +254,24 @@ class Task:
         s: BatchState,
         setpoints: np.ndarray,
         m: dict[str, Any],
-        unstable: np.ndarray,
+        unstable: np.ndarray | None,
     ) -> np.ndarray:
+        """Observation of worlds ``ids`` (float32), clipped to the layout's bounds; worlds
+        ``unstable`` (None: none) have NaN/inf replaced first."""
         n = len(ids)
-        cols = [self._robot_obs(s, ids, setpoints)] if self._with_robot else []
-        cols += self._task_obs(ids, s, m)
-        raw = np.concatenate([c.reshape(n, -1) for c in cols], axis=1)
-        if unstable.any():
+        raw = np.empty((n, self._low.size))
+        if n == 0:
+            return raw.astype(np.float32)
+        start = 0
+        if self._with_robot:
+            start = self._robot_obs.size
+            self._robot_obs(s, ids, setpoints, m["tension"], out=raw[:, :start])
+        for col in self._task_obs(ids, s, m):
+            width = col.size // n
+            raw[:, start : start + width] = col.reshape(n, width)
+            start += width
+        if unstable is not None:
             raw[unstable] = np.nan_to_num(raw[unstable])
-        return np.minimum(np.maximum(raw, self._low), self._high).astype(np.float32)
+        np.maximum(raw, self._low, out=raw)
+        np.minimum(raw, self._high, out=raw)
+        return raw.astype(np.float32)

@@ -257,6 +257,9 @@ def grasp_layout(observation: str) -> ObservationLayout:
     )
 
 
+_ONE_HOT = np.eye(len(OBJECTS))
+
+
 class GraspTask(Task):
     """The grasp task of K worlds (:class:`~secr_env.tasks.base.Task`): wrap the object, then
     hold it once the support is taken away.
@@ -317,7 +320,8 @@ class GraspTask(Task):
         handles = [self.objects[n] for n in OBJECTS]
         self._obj_body = np.array([h.body for h in handles])
         self._obj_geom = np.array([h.geom for h in handles])
-        self._obj_qvel = np.array([h.qvel for h in handles])
+        # qvel addresses of each object's linear velocity, (4, 3)
+        self._obj_qvel3 = np.array([h.qvel for h in handles])[:, None] + np.arange(3)
         self._disk_body = idx.disk_body
         self._disk_radius = model.geom_size[model.body_geomadr[idx.disk_body], 0].copy()
         self._max_tension = idx.params.max_tendon_tension_n()
@@ -419,13 +423,21 @@ class GraspTask(Task):
 
     # --- terms, observation, info ----------------------------------------------------------
     def _measure(self, ids: np.ndarray, s: BatchState) -> dict[str, Any]:
-        body = self._obj_body[self.active[ids]]
+        active = self.active[ids]
+        body = self._obj_body[active]
         pos = s.xpos[ids, body]
         n, force, other = self._contacts(ids, s)
-        moved = np.where(self.released[ids], distance_m(pos, self.release_pos[ids]), 0.0)
-        gap, wrap = self._arm_geometry(ids, s, pos, s.xquat[ids, body])
+        released = self.released[ids]
+        moved = distance_m(pos, self.release_pos[ids])
+        if not released.all():
+            moved = np.where(released, moved, 0.0)
+        gap, wrap = self._arm_geometry(ids, s, pos, s.xmat[ids, body])
         return {
+            "active": active,
+            "body": body,
+            "released": released,
             "pos": pos,
+            "vel": s.qvel[ids[:, None], self._obj_qvel3[active]],
             "n": n,
             "force": force,
             "other": other,
@@ -435,7 +447,7 @@ class GraspTask(Task):
         }
 
     def _arm_geometry(
-        self, ids: np.ndarray, s: BatchState, pos: np.ndarray, quat: np.ndarray
+        self, ids: np.ndarray, s: BatchState, pos: np.ndarray, xmat: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """Per world: the gap (m) between the arm and the object, and the wrap angle (rad).
 
@@ -444,19 +456,21 @@ class GraspTask(Task):
         centre in the bending plane (world x-z), that the disks within :data:`WRAP_GAP_M` of
         the box span: 0 for one touching disk, pi when the arm cups half the object.
         """
-        centres = s.xpos[ids][:, self._disk_body]  # (n, N, 3)
-        rel = centres - pos[:, None, :]
-        local = rel @ _quat_to_mat(quat)  # in the object's frame: R^T (c - p) per disk
+        rel = s.xpos[ids[:, None], self._disk_body] - pos[:, None, :]  # (n, N, 3)
+        # in the object's frame: R^T (c - p) per disk, R the body's row-major xmat
+        local = rel @ xmat.reshape(-1, 3, 3)
         outside = np.maximum(np.abs(local) - self.half_extents[ids][:, None, :], 0.0)
-        rim = np.sqrt(np.sum(outside * outside, axis=-1)) - self._disk_radius
+        rim = np.sqrt((outside * outside).sum(axis=-1)) - self._disk_radius
         gap = np.maximum(rim.min(axis=1), 0.0)
-        angle = np.arctan2(rel[..., 2], rel[..., 0])  # (n, N), in the x-z plane
         near = rim <= WRAP_GAP_M
-        # Angles relative to the first near disk's, unwrapped along the arm (its disks are a
-        # chain, so consecutive near disks are less than pi apart).
-        steps = np.diff(angle, axis=1)
-        steps = (steps + math.pi) % (2.0 * math.pi) - math.pi
-        along = np.concatenate([np.zeros((len(ids), 1)), np.cumsum(steps, axis=1)], axis=1)
+        if not near.any():
+            return gap, np.zeros(len(ids))
+        angle = np.arctan2(rel[..., 2], rel[..., 0])  # (n, N), in the x-z plane
+        # Angles relative to the base disk's, unwrapped along the arm (its disks are a chain,
+        # so consecutive near disks are less than pi apart).
+        steps = (angle[:, 1:] - angle[:, :-1] + math.pi) % (2.0 * math.pi) - math.pi
+        along = np.zeros(angle.shape)
+        np.cumsum(steps, axis=1, out=along[:, 1:])
         lo = np.where(near, along, np.inf).min(axis=1)
         hi = np.where(near, along, -np.inf).max(axis=1)
         wrap = np.where(near.any(axis=1), hi - lo, 0.0)
@@ -466,16 +480,18 @@ class GraspTask(Task):
         self, ids: np.ndarray, s: BatchState, m: dict[str, Any], unstable: np.ndarray
     ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
         w = self.weights
-        released = self.released[ids]
+        released = m["released"]
         moved, other = m["moved"], m["other"]
         # Touching nothing else and staying put: over the hold phase a free fall would drop
         # metres, so the robot carries it (a momentary gap in the contact list is no loss).
         held = released & ~other & (moved < HELD_MAX_DISPLACEMENT_M)
         lost = released & (other | (moved >= HELD_MAX_DISPLACEMENT_M))
-        self.held[ids[released & ~held & ~unstable]] = False
-        vel = np.take_along_axis(s.qvel[ids], self._obj_qvel_cols(ids), axis=1)
-        speed = np.sqrt(np.sum(vel * vel, axis=-1))
-        tension = self.idx.tensions_from_forces(s.actuator_force[ids])
+        dropped = released & ~held & ~unstable
+        if dropped.any():
+            self.held[ids[dropped]] = False
+        vel = m["vel"]
+        speed = np.sqrt((vel * vel).sum(axis=-1))
+        tension = m["tension"]
         terms = {
             "reach": -w["reach"] * np.minimum(m["gap"] / REACH_SCALE_M, 1.0),
             "contact": w["contact"] * np.minimum(m["n"], MAX_CONTACTS) / MAX_CONTACTS,
@@ -483,19 +499,15 @@ class GraspTask(Task):
             "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
             "motion": -w["motion"] * np.minimum(speed / MOTION_SCALE_M_S, 1.0),
             "held": w["held"] * held.astype(float),
-            "effort": -w["effort"] * np.sum(tension, axis=1) / (3.0 * self._max_tension),
+            "effort": -w["effort"] * tension.sum(axis=1) / (3.0 * self._max_tension),
         }
         return terms, released & self.held[ids], lost
 
-    def _obj_qvel_cols(self, ids: np.ndarray) -> np.ndarray:
-        """qvel addresses of each world's object's linear velocity, (n, 3)."""
-        return self._obj_qvel[self.active[ids]][:, None] + np.arange(3)
-
     def _task_info(self, ids: np.ndarray, s: BatchState, m: dict[str, Any]) -> dict[str, Any]:
-        released = self.released[ids]
+        released = m["released"]
         z = m["pos"][:, 2]
         return {
-            "object": self._names[self.active[ids]],
+            "object": self._names[m["active"]],
             "object_pos": m["pos"],
             "released": released,
             "contacts": m["n"],
@@ -507,19 +519,16 @@ class GraspTask(Task):
         }
 
     def _task_obs(self, ids: np.ndarray, s: BatchState, m: dict[str, Any]) -> list[np.ndarray]:
-        n = len(ids)
-        active = self.active[ids]
-        one_hot = np.zeros((n, len(OBJECTS)))
-        one_hot[np.arange(n), active] = 1.0
+        active = m["active"]
+        one_hot = _ONE_HOT[active]
         frac = np.minimum(s.time[ids] / self.episode_s, 1.0)
-        released = self.released[ids].astype(float)
+        released = m["released"].astype(float)
         if self.observation_mode == "object":
             return [self.start_pos[ids], self.half_extents[ids], one_hot, released, frac]
-        body = self._obj_body[active]
         return [
-            s.xpos[ids, body],
-            s.xquat[ids, body],
-            np.take_along_axis(s.qvel[ids], self._obj_qvel_cols(ids), axis=1),
+            m["pos"],
+            s.xquat[ids, m["body"]],
+            m["vel"],
             self.half_extents[ids],
             one_hot,
             np.minimum(m["n"], MAX_CONTACTS) / MAX_CONTACTS,
@@ -582,19 +591,3 @@ class GraspTask(Task):
             force = force + np.where(j < n, np.abs(rows[m, adr + 4 * j + 1]), 0.0)
         other = rows[m, self._sensor_any[active]].astype(np.int64) > n
         return n, force, other
-
-
-def _quat_to_mat(q: np.ndarray) -> np.ndarray:
-    """Rotation matrices (n, 3, 3) of unit quaternions ``q`` (n, 4), MuJoCo's (w, x, y, z)."""
-    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    r = np.empty((len(q), 3, 3))
-    r[:, 0, 0] = 1 - 2 * (y * y + z * z)
-    r[:, 0, 1] = 2 * (x * y - w * z)
-    r[:, 0, 2] = 2 * (x * z + w * y)
-    r[:, 1, 0] = 2 * (x * y + w * z)
-    r[:, 1, 1] = 1 - 2 * (x * x + z * z)
-    r[:, 1, 2] = 2 * (y * z - w * x)
-    r[:, 2, 0] = 2 * (x * z - w * y)
-    r[:, 2, 1] = 2 * (y * z + w * x)
-    r[:, 2, 2] = 1 - 2 * (x * x + y * y)
-    return r

@@ -157,12 +157,19 @@ class RobotObservation:
         vmap[idx.hinge_b_dof.ravel(), cols] = 1.0
         qmap[idx.slide_qpos, na + np.arange(nj)] = -1.0
         vmap[idx.slide_dof, na + np.arange(nj)] = -1.0
-        self._qmap, self._vmap, self._na = qmap, vmap, na
+        self._qmap, self._vmap, self._na, self._nc = qmap, vmap, na, nj
+        #: Width of the robot observation (:func:`robot_layout`).
+        self.size = 2 * (na + nj) + 15
         self._idx = idx
         self._setpoint_scale = 2.0 / np.asarray(servo_range_rad, dtype=float)
 
     def __call__(
-        self, s: BatchState, ids: np.ndarray | slice, setpoints_rad: np.ndarray
+        self,
+        s: BatchState,
+        ids: np.ndarray | slice,
+        setpoints_rad: np.ndarray,
+        tension_n: np.ndarray | None = None,
+        out: np.ndarray | None = None,
     ) -> np.ndarray:
         """Robot observation of worlds ``ids``, float64, shape (n, len(robot_layout)).
 
@@ -170,21 +177,26 @@ class RobotObservation:
             s: the worlds' state.
             ids: rows of ``s`` to read.
             setpoints_rad: those worlds' servo set-points after the step, rad, (n, 3).
+            tension_n: their tendon tensions (N, (n, 3)) if already computed.
+            out: write into these columns (n, len(robot_layout)) and return them.
         """
         idx = self._idx
+        if tension_n is None:
+            tension_n = idx.tensions_from_forces(s.actuator_force[ids])
         q = s.qpos[ids] @ self._qmap
         v = s.qvel[ids] @ self._vmap
-        na = self._na
-        n = q.shape[0]
-        cols = (
-            q[:, :na],
-            v[:, :na],
-            q[:, na:],
-            v[:, na:],
-            s.ten_length[ids][:, idx.tendon],
-            self._setpoint_scale * setpoints_rad - 1.0,
-            idx.tensions_from_forces(s.actuator_force[ids]),
-            s.site_xpos[ids, idx.tip_site],
-            s.site_xmat[ids, idx.tip_site, 2::3],
-        )
-        return np.concatenate([c.reshape(n, -1) for c in cols], axis=1)
+        if out is None:
+            out = np.empty((q.shape[0], self.size))
+        na, nc = self._na, self._nc
+        out[:, :na] = q[:, :na]
+        out[:, na : 2 * na] = v[:, :na]
+        c = 2 * na
+        out[:, c : c + nc] = q[:, na:]
+        out[:, c + nc : c + 2 * nc] = v[:, na:]
+        c += 2 * nc
+        out[:, c : c + 3] = s.ten_length[ids][:, idx.tendon]
+        out[:, c + 3 : c + 6] = self._setpoint_scale * setpoints_rad - 1.0
+        out[:, c + 6 : c + 9] = tension_n
+        out[:, c + 9 : c + 12] = s.site_xpos[ids, idx.tip_site]
+        out[:, c + 12 : c + 15] = s.site_xmat[ids, idx.tip_site, 2::3]
+        return out

@@ -299,6 +299,7 @@ class WarpBackend(PhysicsBackend):
         # use MuJoCo's automatic choice.
         for sim in sims:
             sim.model.opt.jacobian = int(mujoco.mjtJacobian.mjJAC_AUTO)
+            mujoco.mj_forward(sim.model, sim.data)  # constraint Jacobians in the new layout
         m0, d0 = sims[0].model, sims[0].data
         k = len(sims)
         self._k = k
@@ -449,6 +450,7 @@ class WarpBackend(PhysicsBackend):
             qvel=f64("qvel", m.nv),
             xpos=f64("xpos", m.nbody, 3),
             xquat=f64("xquat", m.nbody, 4),
+            xmat=f64("xmat", m.nbody, 9),
             site_xpos=f64("site_xpos", m.nsite, 3),
             site_xmat=f64("site_xmat", m.nsite, 9),
             ten_length=f64("ten_length", m.ntendon),

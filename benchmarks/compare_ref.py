@@ -1,0 +1,139 @@
+"""Env steps/s of this checkout against another git ref, side by side, as ratios.
+
+    PYTHONPATH=. python benchmarks/compare_ref.py --ref REF [--ids ID ...] [--steps N]
+        [--rounds R] [--json FILE]
+
+The ref is checked out into a temporary ``git worktree``. Each round runs, for every id, one
+child process per tree (this checkout, then the ref, alternating which goes first), which
+steps ``gym.make(ID)`` for ``--steps`` control steps and reports the thread CPU time of the
+stepping loop only (imports, model compilation and the first reset excluded). The load is the
+closed-loop scripted grasp for grasp ids and seeded uniform random actions otherwise, with
+resets inside the loop. The report takes the best round of each tree and prints
+``steps/s (this)``, ``steps/s (ref)`` and their ratio, so a speed change is one number from
+one run, not two numbers from two days.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+_CHILD = r"""
+import json, sys, time
+import numpy as np
+import gymnasium as gym
+import secr_env
+env_id, steps = sys.argv[1], int(sys.argv[2])
+env = gym.make(env_id)
+obs, info = env.reset(seed=1000)
+if "Grasp" in env_id:
+    from secr_env.policies import ClosedLoopGraspPolicy
+    policy = ClosedLoopGraspPolicy.for_env(env)
+    act = lambda obs, info: policy.act(obs, info)
+else:
+    rng = np.random.default_rng(0)
+    act = lambda obs, info: rng.uniform(-1.0, 1.0, 3).astype(np.float32)
+seed = 1000
+t0 = time.thread_time()
+for _ in range(steps):
+    obs, _, term, trunc, info = env.step(act(obs, info))
+    if term or trunc:
+        seed += 1
+        obs, info = env.reset(seed=seed)
+print(json.dumps({"cpu_s": time.thread_time() - t0}))
+"""
+
+
+def _run(tree: Path, env_id: str, steps: int) -> float:
+    env = dict(os.environ, PYTHONPATH=str(tree), OMP_NUM_THREADS="1")
+    out = subprocess.run(
+        [sys.executable, "-c", _CHILD, env_id, str(steps)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tree,
+        check=True,
+    )
+    return float(json.loads(out.stdout.strip().splitlines()[-1])["cpu_s"])
+
+
+def compare(ref: str, ids: list[str], steps: int, rounds: int) -> dict[str, Any]:
+    """Best-of-``rounds`` steps/s of each id in this checkout and in ``ref``."""
+    with tempfile.TemporaryDirectory(prefix="secr_ref_") as tmp:
+        wt = Path(tmp) / "ref"
+        subprocess.run(
+            ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(wt), ref],
+            check=True,
+            capture_output=True,
+        )
+        try:
+            commit = subprocess.run(
+                ["git", "-C", str(wt), "rev-parse", "HEAD"],
+                check=True,
+                capture_output=True,
+                text=True,
+            ).stdout.strip()
+            best: dict[str, dict[str, float]] = {i: {"this": 1e9, "ref": 1e9} for i in ids}
+            for r in range(rounds):
+                for env_id in ids:
+                    order = [("this", ROOT), ("ref", wt)]
+                    for name, tree in order if r % 2 == 0 else order[::-1]:
+                        best[env_id][name] = min(best[env_id][name], _run(tree, env_id, steps))
+        finally:
+            subprocess.run(
+                ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)],
+                check=False,
+                capture_output=True,
+            )
+    rows = {}
+    for env_id, b in best.items():
+        this, other = steps / b["this"], steps / b["ref"]
+        rows[env_id] = {"this_steps_per_s": this, "ref_steps_per_s": other, "ratio": this / other}
+    return {"ref": ref, "ref_commit": commit, "rows": rows}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--ref", required=True, help="git ref to compare against (e.g. a tag)")
+    ap.add_argument("--ids", nargs="+", default=["SECR-Bend-v0", "SECR-Grasp-v0"])
+    ap.add_argument("--steps", type=int, default=500)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args()
+    head = subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True
+    ).stdout.strip()
+    record = compare(args.ref, args.ids, args.steps, args.rounds)
+    record.update(
+        this_commit=head,
+        machine=platform.processor() or platform.machine(),
+        cpus=os.cpu_count(),
+        steps=args.steps,
+        rounds=args.rounds,
+    )
+    print(f"this {head[:9]} against {args.ref} ({record['ref_commit'][:9]})")
+    print(f"{'id':22s} {'this':>9s} {'ref':>9s} {'ratio':>6s}")
+    for env_id, r in record["rows"].items():
+        print(
+            f"{env_id:22s} {r['this_steps_per_s']:9.0f} {r['ref_steps_per_s']:9.0f} "
+            f"{r['ratio']:6.2f}"
+        )
+    if args.json:
+        sys.path.insert(0, str(ROOT))
+        from secr_env._io import write_text_atomic
+
+        write_text_atomic(args.json, json.dumps(record, indent=2))
+
+
+if __name__ == "__main__":
+    main()
