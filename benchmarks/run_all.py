@@ -46,14 +46,28 @@ sys.path.insert(0, str(HERE))
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-SECTIONS = ("model", "envs", "scaling", "flexcomp", "pyelastica")
+SECTIONS = (
+    "model",
+    "envs",
+    "speed",
+    "vector",
+    "scaling",
+    "tradeoffs",
+    "agreement",
+    "flexcomp",
+    "pyelastica",
+)
+#: Sections of ``--compare REF`` (this checkout against a git ref, side by side).
+COMPARE = "compare"
 QUICK_SIM_S = 1.0
 """Length of the tendon job in a quick run, s (the full job is 5 s)."""
 TARGET_VS_PYELASTICA = 100.0
 TARGET_VS_FLEXCOMP = 1.0
 
 
-def _commands(quick: bool, sim_s: float | None) -> dict[str, list[str]]:
+def _commands(
+    quick: bool, sim_s: float | None, compare_ref: str | None = None
+) -> dict[str, list[str]]:
     job_s = sim_s if sim_s is not None else (QUICK_SIM_S if quick else None)
     job = [] if job_s is None else ["--sim-s", str(job_s)]
     q = ["--quick"] if quick else []
@@ -62,13 +76,26 @@ def _commands(quick: bool, sim_s: float | None) -> dict[str, list[str]]:
         envs.append("--no-subproc")
     else:
         envs = [] if importlib.util.find_spec("stable_baselines3") else ["--no-subproc"]
-    return {
+    speed = ["--steps", "60", "--rounds", "1", "--robots", "SECR"] if quick else []
+    vector = ["--modes", "single,cpu", "--ks", "2" if quick else "16"]
+    vector += ["--steps", "20", "--rounds", "1"] if quick else []
+    agreement = ["--objects", "box", "--multiccd", "false", "--start-step", "120"]
+    agreement += ["--end-step", "130" if quick else "250"]
+    commands = {
         "model": ["bench_model.py", *q],
         "envs": ["bench_envs.py", *envs],
+        "speed": ["bench_speed.py", *speed],
+        "vector": ["bench_vector.py", *vector],
         "scaling": ["bench_scaling.py", *q],
+        "tradeoffs": ["bench_tradeoffs.py", *q],
+        "agreement": ["bench_warp_agreement.py", *agreement],
         "flexcomp": ["bench_flexcomp.py", *q, *job],
         "pyelastica": ["bench_pyelastica.py", *q, *job],
     }
+    if compare_ref is not None:
+        cmp = ["--steps", "60", "--rounds", "1", "--ids", "SECR-Grasp-v0"] if quick else []
+        commands[COMPARE] = ["compare_ref.py", "--ref", compare_ref, *cmp]
+    return commands
 
 
 def run_section(name: str, argv: list[str], timeout_s: float) -> dict[str, Any]:
@@ -145,6 +172,69 @@ def _envs_md(rows: list[dict[str, Any]]) -> str:
         lines.append(
             f"| {r['id']} | {r['env_steps_per_s']:,.0f} | {100 * r['overhead']:.1f} % | "
             f"{r['x_real_time']:.1f} | {'-' if sub is None else f'{sub:,.0f}'} |"
+        )
+    return "\n".join(lines)
+
+
+def _speed_md(res: dict[str, Any]) -> str:
+    lines = [
+        f"CPU time, best of {res['rounds']} rounds of {res['steps']} env steps; ratios against "
+        "`levers off` (the full model with MuJoCo's automatic Jacobian) in the same run.",
+        "",
+        "| robot, task, load | case | env steps/s | x real time | ratio |",
+        "|---|---|---:|---:|---:|",
+    ]
+    for key, rows in res["results"].items():
+        for case, r in rows.items():
+            lines.append(
+                f"| {key} | {case} | {r['steps_per_s']:,.0f} | {r['x_real_time']:.1f} | "
+                f"{r['ratio']:.2f} |"
+            )
+    return "\n".join(lines)
+
+
+def _vector_md(res: dict[str, Any]) -> str:
+    rates = res["steps_per_s"]
+    ks = sorted({k for row in rates.values() for k in row}, key=int)
+    lines = [
+        f"{res['env']}, {res['cpu_count']} cores, env steps/s summed over worlds:",
+        "",
+        "| mode | " + " | ".join(f"K={k}" for k in ks) + " |",
+        "|---|" + "---:|" * len(ks),
+    ]
+    for mode, row in rates.items():
+        cells = [row.get(k) for k in ks]
+        lines.append(
+            f"| {mode} | "
+            + " | ".join(f"{c:,.0f}" if isinstance(c, float) else "-" for c in cells)
+            + " |"
+        )
+    return "\n".join(lines)
+
+
+def _tradeoffs_md(res: dict[str, Any]) -> str:
+    import bench_tradeoffs
+
+    return bench_tradeoffs.to_markdown(res)
+
+
+def _agreement_md(res: dict[str, Any]) -> str:
+    return "```json\n" + json.dumps(res, indent=1)[:3000] + "\n```"
+
+
+def _compare_md(res: dict[str, Any]) -> str:
+    lines = [
+        f"This checkout ({res['this_commit'][:9]}) against `{res['ref']}` "
+        f"({res['ref_commit'][:9]}), best of {res['rounds']} rounds of {res['steps']} steps, "
+        "thread CPU time, interleaved:",
+        "",
+        "| id | this steps/s | ref steps/s | ratio |",
+        "|---|---:|---:|---:|",
+    ]
+    for env_id, r in res["rows"].items():
+        lines.append(
+            f"| {env_id} | {r['this_steps_per_s']:,.0f} | {r['ref_steps_per_s']:,.0f} | "
+            f"{r['ratio']:.2f} |"
         )
     return "\n".join(lines)
 
@@ -230,8 +320,13 @@ def markdown(record: dict[str, Any]) -> str:
         "envs": ("Environments (bench_envs.py)", _envs_md),
         "flexcomp": ("Ours vs MuJoCo flexcomp rod (bench_flexcomp.py)", bench_flexcomp.table),
         "pyelastica": ("Ours vs PyElastica (bench_pyelastica.py)", bench_pyelastica.table),
+        "speed": ("Speed levers and the fast model (bench_speed.py)", _speed_md),
+        "vector": ("Batched vector env (bench_vector.py)", _vector_md),
+        "tradeoffs": ("Speed and accuracy trade-offs (bench_tradeoffs.py)", _tradeoffs_md),
+        "agreement": ("Warp against C MuJoCo (bench_warp_agreement.py)", _agreement_md),
+        COMPARE: ("Against another git ref (compare_ref.py)", _compare_md),
     }
-    for name in SECTIONS:
+    for name in (*SECTIONS, COMPARE):
         sec = record["sections"].get(name)
         if sec is None:
             continue
@@ -277,6 +372,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--only", nargs="+", choices=SECTIONS, help="run only these sections")
     parser.add_argument("--sim-s", type=float, default=None, help="tendon job length, s")
     parser.add_argument(
+        "--compare",
+        metavar="REF",
+        default=None,
+        help="also run compare_ref.py: env steps/s of this checkout against git ref REF",
+    )
+    parser.add_argument(
         "--timeout-s", type=float, default=None, help="per section (default 600 quick, 7200)"
     )
     args = parser.parse_args(argv)
@@ -287,10 +388,11 @@ def main(argv: list[str] | None = None) -> int:
     out_dir = Path(args.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     timeout = args.timeout_s or (600.0 if args.quick else 7200.0)
-    commands = _commands(args.quick, args.sim_s)
+    commands = _commands(args.quick, args.sim_s, args.compare)
     t0 = time.perf_counter()
     sections: dict[str, dict[str, Any]] = {}
-    for name in args.only or SECTIONS:
+    names = list(args.only or SECTIONS) + ([COMPARE] if args.compare else [])
+    for name in names:
         sections[name] = run_section(name, commands[name], timeout)
         print(f"   -> {name}: {sections[name]['status']} ({sections[name]['wall_s']:.1f} s)")
     record = {

@@ -193,3 +193,58 @@ def test_grasp_design_grid_counts_every_cell(tmp_path):
     # the duster's tuned pose holds; 190 mm lower, below the arm's tip, nothing is held
     assert rows[0]["held"] == 1 and rows[1]["held"] == 0
     assert grasp_design_grid.main(["--levels", "3"]) == 2
+
+
+def test_run_all_speed_and_vector_sections(tmp_path: Path) -> None:
+    rc = run_all.main(["--out-dir", str(tmp_path), "--quick", "--only", "speed", "vector"])
+    assert rc == 0
+    record = json.loads((tmp_path / "benchmarks.json").read_text(encoding="utf-8"))
+    speed = record["sections"]["speed"]["result"]["results"]
+    for rows in speed.values():
+        assert rows["levers off"]["ratio"] == 1.0  # the baseline of its own run
+        assert all(_positive_finite(r["steps_per_s"]) for r in rows.values())
+        assert set(rows) == {"levers off", "dense", "dense, multiccd off", "planar"}
+    vector = record["sections"]["vector"]["result"]["steps_per_s"]
+    assert _positive_finite(vector["single"]["1"]) and _positive_finite(vector["cpu"]["2"])
+    md = (tmp_path / "benchmarks.md").read_text(encoding="utf-8")
+    assert "bench_speed.py" in md and "bench_vector.py" in md
+
+
+def test_compare_ref_runs_both_trees(tmp_path: Path) -> None:
+    import subprocess
+
+    import compare_ref
+
+    head = subprocess.run(
+        ["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=BENCH.parent
+    ).stdout.strip()
+    if not head:
+        pytest.skip("not a git checkout")
+    record = compare_ref.compare("HEAD", ["SECR-Bend-v0"], steps=10, rounds=1)
+    assert record["ref_commit"] == head
+    row = record["rows"]["SECR-Bend-v0"]
+    assert _positive_finite(row["this_steps_per_s"]) and _positive_finite(row["ref_steps_per_s"])
+    assert row["ratio"] == pytest.approx(row["this_steps_per_s"] / row["ref_steps_per_s"])
+    # The temporary worktree is gone again.
+    listed = subprocess.run(
+        ["git", "worktree", "list"], capture_output=True, text=True, cwd=BENCH.parent
+    )
+    assert "secr_ref_" not in listed.stdout
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(
+    importlib.util.find_spec("mujoco_warp") is None, reason="needs secr-env[warp] (mujoco-warp)"
+)
+def test_gpu_command_runs_on_warps_cpu_device(tmp_path: Path) -> None:
+    import bench_gpu
+
+    out = tmp_path / "gpu.json"
+    argv = ["--ids", "SECRPlanar-Grasp-v0", "--device", "cpu", "--ks", "2", "--steps", "3"]
+    argv += ["--rounds", "1", "--agreement-steps", "2", "--json", str(out)]
+    assert bench_gpu.main(argv) == 0
+    rec = json.loads(out.read_text(encoding="utf-8"))["ids"]["SECRPlanar-Grasp-v0"]
+    assert _positive_finite(rec["warp_env_steps_per_s"]["2"])
+    assert _positive_finite(rec["single_env_steps_per_s"])
+    assert rec["agreement"]["rows"] == 2 * 2  # 2 worlds x 2 steps
+    assert rec["agreement_tip_err_m_max"] < 1e-3

@@ -229,15 +229,20 @@ class BatchedVectorEnv(SyncVectorEnv):
             if self._max_episode_steps is not None:
                 tr |= self._elapsed[ids] >= self._max_episode_steps
             obs[ids], rewards[ids], terminated[ids], truncated[ids] = o, r, te, tr
+            every = ids.size == k  # no world is resetting: the task's rows are the worlds
             for key, value in step_info.items():
                 value = np.asarray(value)
-                if value.dtype == object:
-                    full = np.full((k, *value.shape[1:]), None, dtype=object)
+                if every:
+                    full = value  # fresh arrays of the task step, one row per world
+                    mask = np.ones(k, dtype=np.bool_)
                 else:
-                    full = np.zeros((k, *value.shape[1:]), dtype=value.dtype)
-                full[ids] = value
-                mask = np.zeros(k, dtype=np.bool_)
-                mask[ids] = True
+                    if value.dtype == object:
+                        full = np.full((k, *value.shape[1:]), None, dtype=object)
+                    else:
+                        full = np.zeros((k, *value.shape[1:]), dtype=value.dtype)
+                    full[ids] = value
+                    mask = np.zeros(k, dtype=np.bool_)
+                    mask[ids] = True
                 infos[key], infos[f"_{key}"] = full, mask
         for i in resetting:
             o_i, info_i = self.envs[i].reset()
