@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import stat
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -14,9 +15,19 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path next to ``path``; on success rename it over ``path``.
 
     The temporary file lives in the same directory so the final ``os.replace`` is atomic. On an
-    exception the temporary file is removed and ``path`` is left untouched.
+    exception the temporary file is removed and ``path`` is left untouched. A symbolic link is
+    followed (the file it points to is replaced, the link stays); an existing file keeps its
+    permission bits.
+
+    Raises:
+        ValueError: ``path`` exists and is not a regular file (a directory, FIFO or device),
+            which a rename would replace; checked before anything is written.
     """
-    target = Path(path)
+    target = Path(os.path.realpath(path))
+    if target.exists() and not target.is_file():
+        kind = "a directory" if target.is_dir() else "not a regular file"
+        raise ValueError(f"output path {os.fspath(path)!r} is {kind}: allowed a file path")
+    mode = stat.S_IMODE(target.stat().st_mode) if target.exists() else None
     target.parent.mkdir(parents=True, exist_ok=True)
     # The temporary name keeps the real extension last, so tools that infer the format from it
     # (ffmpeg, savefig) write the right thing.
@@ -26,9 +37,11 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     os.close(fd)
     tmp_path = Path(tmp)
     # mkstemp creates the file 0600; give it the permissions a plain open() would.
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp_path, 0o666 & ~umask)
+    if mode is None:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
+    os.chmod(tmp_path, mode)
     try:
         yield tmp_path
         with open(tmp_path, "rb+") as f:
@@ -43,4 +56,25 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically; returns the path."""
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
+    return Path(path)
+
+
+def check_output_path(path: str | os.PathLike[str], name: str) -> Path:
+    """``path`` as a :class:`Path` if a file can be written there; else ``ValueError`` naming
+    the argument ``name``. For commands to call before their long work starts.
+
+    Refused: an existing directory, FIFO or device (symbolic links are followed), and a
+    location whose nearest existing parent is not a writable directory.
+    """
+    target = Path(os.path.realpath(path))
+    if target.exists() and not target.is_file():
+        kind = "a directory" if target.is_dir() else "not a regular file"
+        raise ValueError(f"invalid {name}={os.fspath(path)!r}: it is {kind} (allowed a file path)")
+    parent = target.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(
+            f"invalid {name}={os.fspath(path)!r}: {parent} is not a writable directory"
+        )
     return Path(path)

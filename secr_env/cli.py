@@ -90,11 +90,13 @@ def parse_overrides(items: Sequence[str]) -> dict[str, Any]:
 
 
 def _cmd_model(args: argparse.Namespace) -> int:
-    from secr_env._io import write_text_atomic
+    from secr_env._io import check_output_path, write_text_atomic
     from secr_env.model import build_scene_spec, preset
     from secr_env.model.summary import format_summary, summarize
 
     params = preset(args.variant, **parse_overrides(args.set))
+    if args.output:
+        check_output_path(args.output, "--output")
     spec = build_scene_spec(params)
     model = spec.compile()
     xml = spec.to_xml()

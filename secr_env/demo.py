@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 
 from secr_env._checks import check_int
-from secr_env._io import write_text_atomic
+from secr_env._io import check_output_path, write_text_atomic
 from secr_env.envs.registration import env_id
 from secr_env.policies.base import Policy
 from secr_env.policies.rollout import (
@@ -123,7 +123,10 @@ def run_demo(
     if policy not in POLICY_KINDS:
         raise ValueError(f"invalid policy={policy!r}: allowed {list(POLICY_KINDS)}")
     env_id = demo_env_id(demo, variant)
+    if json_path is not None:
+        check_output_path(json_path, "json_path")
     if video is not None:
+        check_output_path(video, "video")
         check_int("width", width, 1)
         check_int("height", height, 1)
         check_video_backend(video)

@@ -1,4 +1,6 @@
 import json
+import os
+import stat
 import subprocess
 import sys
 from pathlib import Path
@@ -180,3 +182,54 @@ def test_model_command_leaves_no_mujoco_log(tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.xml"]
+
+
+# --- output paths (atomic writes) ------------------------------------------------------------
+
+
+def test_atomic_write_follows_symlinks_and_keeps_permissions(tmp_path):
+    from secr_env._io import write_text_atomic
+
+    real = tmp_path / "real.xml"
+    real.write_text("old")
+    real.chmod(0o600)
+    link = tmp_path / "link.xml"
+    link.symlink_to(real)
+    write_text_atomic(link, "new")
+    assert link.is_symlink() and link.resolve() == real  # the link stays a link
+    assert real.read_text() == "new"
+    assert stat.S_IMODE(real.stat().st_mode) == 0o600  # not widened to 0644
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.xml", "real.xml"]
+
+
+def test_atomic_write_refuses_fifos_and_directories(tmp_path):
+    from secr_env._io import check_output_path, write_text_atomic
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    for bad in (fifo, tmp_path):
+        with pytest.raises(ValueError, match="regular file|directory"):
+            write_text_atomic(bad, "x")
+        with pytest.raises(ValueError, match="invalid out="):
+            check_output_path(bad, "out")
+    assert stat.S_ISFIFO(fifo.stat().st_mode)  # still a FIFO
+    assert (
+        check_output_path(tmp_path / "new" / "file.json", "out") == tmp_path / "new" / "file.json"
+    )
+
+
+def test_model_output_to_a_directory_is_one_line_error(tmp_path):
+    r = subprocess.run(
+        [sys.executable, "-m", "secr_env.cli", "model", "-o", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 2
+    assert r.stderr.startswith("secr-env: error: invalid --output=") and r.stderr.count("\n") == 1
+
+
+def test_demo_checks_its_output_paths_before_the_episode(tmp_path):
+    from secr_env.demo import run_demo
+
+    with pytest.raises(ValueError, match="invalid json_path="):
+        run_demo("curl", json_path=tmp_path, progress=False)

@@ -119,6 +119,59 @@ def test_resume_continues_timesteps(smoke_run: Path, tmp_path: Path):
     assert json.loads((result.run_dir / "config.json").read_text())["resumed_at_timesteps"] == 128
 
 
+def test_resume_into_the_same_run_keeps_its_history(tmp_path: Path):
+    first = train(_config(tmp_path, timesteps=256, save_freq=128, eval_freq=128, eval_episodes=2))
+    run = first.run_dir
+    before = np.load(run / "evaluations.npz")
+    assert list(before["timesteps"]) == [128, 256]
+    resumed = train(
+        _config(
+            tmp_path,
+            timesteps=256,
+            save_freq=128,
+            eval_freq=128,
+            eval_episodes=2,
+            resume=str(run / "ppo_128_steps.zip"),
+        )
+    )
+    assert resumed.run_dir == run and resumed.num_timesteps == 384
+    ev = np.load(run / "evaluations.npz")
+    # The entry before the resume point stays; the evaluations continue at the next multiple
+    # of eval_freq (256), not at the first step after the resume.
+    assert list(ev["timesteps"]) == [128, 256, 384]
+    assert ev["success_rate"][0] == before["success_rate"][0]
+    assert ev["mean_reward"][0] == before["mean_reward"][0]
+    # Checkpoints too: the next multiple of save_freq after 128.
+    assert (run / "ppo_256_steps.zip").is_file() and (run / "ppo_384_steps.zip").is_file()
+    cfg = json.loads((run / "config.json").read_text())
+    assert cfg["resumed_from"] is None and cfg["args"]["timesteps"] == 256  # the first run's
+    (again,) = cfg["resumes"]
+    assert again["resumed_at_timesteps"] == 128
+
+
+def test_resumed_evaluation_keeps_the_best_score(tmp_path: Path):
+    from types import SimpleNamespace
+
+    from secr_env.training.callbacks import SuccessEvalCallback
+
+    h = {
+        "timesteps": [100, 200, 300],
+        "success_rate": [0.5, 0.9, 0.7],
+        "mean_reward": [1.0, 2.0, 3.0],
+        "results": [[1.0, 1.0]] * 3,
+        "ep_lengths": [[5, 5]] * 3,
+        "successes": [[True, False]] * 3,
+    }
+    np.savez(tmp_path / "evaluations.npz", **{k: np.asarray(v) for k, v in h.items()})
+    cb = SuccessEvalCallback(None, 100, 2, tmp_path, eval_seed=0, resume=True)
+    cb.model = SimpleNamespace(num_timesteps=200)
+    cb._init_callback()
+    assert cb.best == (0.9, 2.0)  # the best of every saved entry
+    assert cb.history["timesteps"] == [100, 200]  # those after the resume point are dropped
+    assert cb.history["successes"] == [[True, False]] * 2
+    assert cb._next == 300
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_signal_saves_interrupted_model(tmp_path: Path, sig: int):
     cmd = _train_cmd(tmp_path, "--timesteps", "10000000", "--n-envs", "1", "--save-freq", "64")
@@ -200,11 +253,11 @@ def test_scripted_warm_start_clones_the_grasp(tmp_path):
     assert record["episodes"] == 3 and record["samples"] == 3 * 60
     assert record["action_mse"] < record["action_mse_before"] / 10
     assert (result.run_dir / "pretrained_model.zip").is_file()
-    # its own statistics, not the run's final vecnormalize.pkl
+    # its own statistics, not the run's final vecnormalize.npz
     from secr_env.training.checkpoints import vecnormalize_path_for
 
     stats = vecnormalize_path_for(result.run_dir / "pretrained_model.zip")
-    assert stats == result.run_dir / "pretrained_vecnormalize.pkl" and stats.is_file()
+    assert stats == result.run_dir / "pretrained_vecnormalize.npz" and stats.is_file()
 
 
 def test_warm_start_arguments_are_checked():
@@ -277,3 +330,24 @@ def test_train_command_reports_user_errors_in_one_line(tmp_path, monkeypatch, ca
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and err.startswith(line), err
     assert not (tmp_path / "logs").exists()
+
+
+def test_hyperparameter_file_keyed_by_another_id(tmp_path: Path):
+    from secr_env.training.hyperparams import load_hyperparams
+
+    other = tmp_path / "other.yml"
+    other.write_text("SECR-Grasp-v0:\n  gamma: 0.9\n")
+    assert load_hyperparams("ppo", "SECR-Grasp-v0", other)["gamma"] == 0.9
+    with pytest.raises(ValueError, match="no entry for 'SECR-Bend-v0' and no 'default'"):
+        load_hyperparams("ppo", "SECR-Bend-v0", other)
+    mixed = tmp_path / "mixed.yml"
+    mixed.write_text("default:\n  gamma: 0.9\nn_steps: 64\n")
+    with pytest.raises(ValueError, match=r"\['n_steps'\] are neither env ids"):
+        load_hyperparams("ppo", "SECR-Bend-v0", mixed)
+    flat = tmp_path / "flat.yml"
+    flat.write_text("gamma: 0.8\n")
+    assert load_hyperparams("ppo", "SECR-Bend-v0", flat)["gamma"] == 0.8
+    # The fast model's ids train with the full model's settings.
+    assert load_hyperparams("ppo", "SECRPlanar-Grasp-v0") == load_hyperparams(
+        "ppo", "SECR-Grasp-v0"
+    )

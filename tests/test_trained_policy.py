@@ -112,7 +112,9 @@ def test_export_matches_sb3_predict(tmp_path, algo):
         for p in model.policy.parameters():
             p.add_(0.3 * torch.randn_like(p))
     model.save(tmp_path / "m.zip")
-    venv.save(tmp_path / "vecnormalize.pkl")
+    from secr_env.training.checkpoints import save_vecnormalize_atomic
+
+    save_vecnormalize_atomic(venv, tmp_path / "vecnormalize.npz")
     actor = export_policy(tmp_path / "m.zip", tmp_path / "m.npz", {"env_id": "SECR-Bend-v0"})
     assert MlpActor.load(tmp_path / "m.npz").metadata["algo"] == algo
     env = gym.make("SECR-Bend-v0")
@@ -207,3 +209,78 @@ def test_evaluate_cli_runs_the_shipped_policy(capsys):
     report = json.loads(capsys.readouterr().out)
     assert report["episodes"] == 1 and report["model"].endswith("SECR-Grasp-v0_ppo.npz")
     assert report["objects"] and report["mean_length"] >= 150
+
+
+class _Payload:
+    """Unpickling this creates a marker file: a harmless stand-in for planted code."""
+
+    def __init__(self, marker):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return (open, (self.marker, "w"))
+
+
+def _tiny_model(tmp_path, normalize=True):
+    pytest.importorskip("stable_baselines3")
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    venv = make_vec_env(lambda: gym.make("SECR-Bend-v0"), n_envs=1)
+    if normalize:
+        venv = VecNormalize(venv)
+    model = PPO("MlpPolicy", venv, n_steps=16, batch_size=16, seed=0)
+    venv.reset()
+    for _ in range(5):
+        venv.step(np.array([venv.action_space.sample()]))
+    model.save(tmp_path / "m.zip")
+    return model, venv
+
+
+def test_pickled_statistics_next_to_a_model_are_never_loaded_implicitly(tmp_path):
+    import pickle
+
+    from secr_env.training.checkpoints import load_vecnormalize_stats
+    from secr_env.training.export import export_policy
+
+    _tiny_model(tmp_path, normalize=False)
+    marker = tmp_path / "payload-ran"
+    (tmp_path / "vecnormalize.pkl").write_bytes(pickle.dumps(_Payload(marker)))
+    assert load_vecnormalize_stats(tmp_path / "m.zip") is None
+    export_policy(tmp_path / "m.zip", tmp_path / "out.npz", {"env_id": "SECR-Bend-v0"})
+    assert not marker.exists()
+    # Named explicitly, a .pkl is unpickled (the user's choice): here it is not a VecNormalize.
+    with pytest.raises(ValueError, match="not a valid pickled VecNormalize"):
+        load_vecnormalize_stats(tmp_path / "m.zip", tmp_path / "vecnormalize.pkl")
+
+
+def test_normalisation_statistics_round_trip_without_pickle(tmp_path):
+    from secr_env.training.checkpoints import (
+        NormalizationStats,
+        load_vecnormalize_stats,
+        save_vecnormalize_atomic,
+    )
+
+    _, venv = _tiny_model(tmp_path)
+    save_vecnormalize_atomic(venv, tmp_path / "vecnormalize.npz")
+    stats = load_vecnormalize_stats(tmp_path / "m.zip")
+    obs = np.random.default_rng(0).normal(size=(2, venv.observation_space.shape[0]))
+    np.testing.assert_array_equal(stats.normalize_obs(obs), venv.normalize_obs(obs))
+    again = stats.to_vecnormalize(venv.venv)
+    np.testing.assert_array_equal(again.obs_rms.var, venv.obs_rms.var)
+    assert again.obs_rms.count == venv.obs_rms.count
+    with np.load(tmp_path / "vecnormalize.npz", allow_pickle=False) as z:  # no object arrays
+        assert all(z[k].dtype != object for k in z.files)
+    # A corrupt file is a clear error, not a traceback from deep inside numpy.
+    (tmp_path / "bad.npz").write_bytes(b"not a zip")
+    with pytest.raises(ValueError, match="not a valid normalisation statistics file"):
+        NormalizationStats.load(tmp_path / "bad.npz")
+
+
+def test_policy_files_with_object_arrays_are_refused_unread(tmp_path):
+    marker = tmp_path / "payload-ran"
+    np.savez(tmp_path / "evil.npz", weights_0=np.array([_Payload(marker)], dtype=object))
+    with pytest.raises(ValueError):
+        MlpActor.load(tmp_path / "evil.npz")
+    assert not marker.exists()

@@ -57,8 +57,9 @@ def _walk_numbers(value, path="$"):
 # ----------------------------------------------------------------------------------------------
 
 
-def test_uniform_secr_is_a_log_spiral_with_the_rolling_disk_growth_rate():
-    r = _report("secr", "uniform", n_frames=3)
+@pytest.mark.parametrize("variant", ["secr", "secr_planar"])
+def test_uniform_secr_is_a_log_spiral_with_the_rolling_disk_growth_rate(variant):
+    r = _report(variant, "uniform", n_frames=3)
     assert r["case"]["gravity"] is False  # auto: the idealised model has no gravity
     assert r["case"]["curve"] == "log_spiral"
     k = r["robot"]["k"]
@@ -69,8 +70,9 @@ def test_uniform_secr_is_a_log_spiral_with_the_rolling_disk_growth_rate():
         assert psi == pytest.approx(f["psi_mean_rad"])
         # In the notch plane the relative disk rotation is the hinge sum about y.
         hinges = np.asarray(f["hinge_rolling_angles_rad"])
-        np.testing.assert_allclose(f["rolling_angles_rad"], hinges[:, 1], atol=1e-6)
-        assert np.abs(hinges[:, 0]).max() < 1e-6
+        np.testing.assert_allclose(f["rolling_angles_rad"], hinges[:, -1], atol=1e-6)
+        if hinges.shape[1] == 2:  # the fast model has the y axis only
+            assert np.abs(hinges[:, 0]).max() < 1e-6
         assert psi > 0.05  # every frame really bends (towards the tendon)
         assert f["fit"]["b"] == pytest.approx(math.log(k) / psi, rel=0.02)
         assert f["b_analytic"] == pytest.approx(math.log(k) / psi)
@@ -95,8 +97,9 @@ def test_trend_direction(profile, direction):
     assert (t["slope_mm_per_100mm"] > 0) == (direction == "increasing") or direction == "flat"
 
 
-def test_uniform_ccecr_is_a_circle_of_the_rolling_disk_radius():
-    r = _report("ccecr", "uniform", n_frames=3)
+@pytest.mark.parametrize("variant", ["ccecr", "ccecr_planar"])
+def test_uniform_ccecr_is_a_circle_of_the_rolling_disk_radius(variant):
+    r = _report(variant, "uniform", n_frames=3)
     assert r["case"]["curve"] == "circle"
     d = 2.0 * r["robot"]["rolling_radii_mm"][0] * 1e-3  # k = 1: d = 2 r
     for f in r["frames"]:
@@ -445,3 +448,9 @@ def test_bad_grid_raises_before_running(tmp_path):
     with pytest.raises(ValueError, match="contractions"):
         run_all_cases(tmp_path, contractions=["none", "most"])
     assert list(tmp_path.iterdir()) == []
+
+
+def test_fast_model_validates_only_its_notch_plane_without_contraction():
+    for kwargs in ({"plane_angle_deg": 30.0}, {"contraction": "half"}):
+        with pytest.raises(ValueError, match="secr_planar"):
+            run_validation("secr_planar", n_frames=1, settle_s=1.0, **kwargs)

@@ -23,15 +23,19 @@ __all__ = [
     "CONTRACTIONS",
     "STIFFNESS_LAWS",
     "VARIANTS",
+    "PLANAR_VARIANTS",
     "Case",
     "case_name",
     "check_case_choice",
 ]
 
-VARIANTS = ("secr", "ccecr")
+VARIANTS = ("secr", "ccecr", "secr_planar", "ccecr_planar")
+#: The fast model's presets: one rolling axis and no contraction, so only their notch plane
+#: (``plane_angle_deg`` 0) and ``contraction="none"`` can be validated.
+PLANAR_VARIANTS = ("secr_planar", "ccecr_planar")
 CONTRACTIONS = ("none", "half", "full")
 STIFFNESS_LAWS = ("material", "uniform")
-CASE_VARIANTS = VARIANTS
+CASE_VARIANTS = ("secr", "ccecr")
 CASE_CONTRACTIONS = CONTRACTIONS
 CASE_PLANES_DEG = (0.0, 30.0, 45.0)
 

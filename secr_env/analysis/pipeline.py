@@ -24,7 +24,14 @@ from collections.abc import Mapping
 from typing import Any, Literal
 
 from secr_env._checks import check_int, check_real
-from secr_env.analysis.cases import CONTRACTIONS, STIFFNESS_LAWS, VARIANTS, Case, check_case_choice
+from secr_env.analysis.cases import (
+    CONTRACTIONS,
+    PLANAR_VARIANTS,
+    STIFFNESS_LAWS,
+    VARIANTS,
+    Case,
+    check_case_choice,
+)
 from secr_env.analysis.frame_report import build_frame
 from secr_env.analysis.report import build_report
 from secr_env.analysis.sweep import QuasiStaticSweep, servo_fractions
@@ -109,6 +116,12 @@ def run_validation(
         raise ValueError(
             f"invalid robot_overrides: {clash} are set by run_validation's arguments "
             "(stiffness, plane_angle_deg, contraction, gravity)"
+        )
+    if variant_s in PLANAR_VARIANTS and (plane != 0.0 or contraction_s != "none"):
+        raise ValueError(
+            f"invalid case for variant={variant_s!r} (one rolling axis, no contraction): "
+            f"allowed plane_angle_deg=0 and contraction='none', got {plane:g} and "
+            f"{contraction_s!r}"
         )
     gravity_on = (stiffness_s == "material") if gravity is None else gravity
 

@@ -28,7 +28,7 @@ CCECR-Contract-v0: {}
 # rollouts). Plain Gaussian exploration with log_std -2 (action std 0.14 per step): on the
 # two-pole servo a wrap survives per-step noise of that size, and the servo's 2 Hz low-pass
 # turns it into smooth horn motion. Rewards stay unnormalised. Results: docs/grasp-physics.md.
-SECR-Grasp-v0:
+SECR-Grasp-v0: &secr_grasp
   n_timesteps: 1000000
   n_envs: 1
   n_steps: 1024
@@ -43,5 +43,10 @@ SECR-Grasp-v0:
 # CCECR: the defaults. From scratch with the SECR's exploration and network (log_std -2,
 # 128x128) but these defaults' gamma 0.99 and 512-step rollouts, PPO found no CCECR grasp in
 # 200k steps (seed 0); the SECR's horizon is the next thing to try.
-CCECR-Grasp-v0:
+CCECR-Grasp-v0: &ccecr_grasp
   n_timesteps: 3000000
+# The fast planar model: the same settings as the full model's ids.
+SECRPlanar-Bend-v0: {}
+CCECRPlanar-Bend-v0: {}
+SECRPlanar-Grasp-v0: *secr_grasp
+CCECRPlanar-Grasp-v0: *ccecr_grasp

@@ -23,7 +23,7 @@ CCECR-Contract-v0: {}
 # Grasp: observations span N (contact force) to mm, so they are normalised (not the reward).
 # On 2 CPU cores the default update (256x256 nets, batch 256, one update per step) runs at
 # ~30 steps/s; 128x128 nets, batch 128 and an update every 2nd step run ~5x faster.
-SECR-Grasp-v0:
+SECR-Grasp-v0: &secr_grasp
   n_timesteps: 1000000
   buffer_size: 500000
   learning_starts: 10000
@@ -33,5 +33,10 @@ SECR-Grasp-v0:
   normalize: {norm_obs: true, norm_reward: false}
   policy_kwargs:
     net_arch: [128, 128]
-CCECR-Grasp-v0:
+CCECR-Grasp-v0: &ccecr_grasp
   n_timesteps: 1000000
+# The fast planar model: the same settings as the full model's ids.
+SECRPlanar-Bend-v0: {}
+CCECRPlanar-Bend-v0: {}
+SECRPlanar-Grasp-v0: *secr_grasp
+CCECRPlanar-Grasp-v0: *ccecr_grasp

@@ -22,7 +22,12 @@ SECR-Bend-v0: {}
 CCECR-Bend-v0: {}
 SECR-Contract-v0: {}
 CCECR-Contract-v0: {}
-SECR-Grasp-v0:
+SECR-Grasp-v0: &secr_grasp
   n_timesteps: 1000000
-CCECR-Grasp-v0:
+CCECR-Grasp-v0: &ccecr_grasp
   n_timesteps: 1000000
+# The fast planar model: the same settings as the full model's ids.
+SECRPlanar-Bend-v0: {}
+CCECRPlanar-Bend-v0: {}
+SECRPlanar-Grasp-v0: *secr_grasp
+CCECRPlanar-Grasp-v0: *ccecr_grasp

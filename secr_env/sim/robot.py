@@ -106,12 +106,16 @@ class RobotIndex:
         return data.qvel[self.hinge_a_dof] + data.qvel[self.hinge_b_dof]
 
     def contraction(self, data: mujoco.MjData) -> np.ndarray:
-        """Axial shortening of every joint (>= 0 when contracted), m, shape (J,) (shape (0,)
-        without contraction joints)."""
+        """Axial shortening of every joint (>= 0 when contracted), m, shape (J,) (zeros
+        without contraction joints: the tube is rigid along its axis)."""
+        if not self.slide_qpos.size:
+            return np.zeros(self.radius_ratio.size)
         return -data.qpos[self.slide_qpos]
 
     def contraction_rates(self, data: mujoco.MjData) -> np.ndarray:
         """Rate of :meth:`contraction`, m/s, shape (J,)."""
+        if not self.slide_dof.size:
+            return np.zeros(self.radius_ratio.size)
         return -data.qvel[self.slide_dof]
 
     def rolling_violation(self, data: mujoco.MjData) -> float:

@@ -3,7 +3,7 @@
 * :func:`train` with a :class:`TrainConfig` (``train.py`` / ``secr-env train``) writes
   ``LOG_DIR/<env>_<algo>_s<seed>/``: ``config.json``, ``<algo>_<N>_steps.zip`` checkpoints,
   ``best_model.zip`` (by evaluation success rate), ``evaluations.npz``, ``final_model.zip``
-  (or ``interrupted_model.zip``), and ``vecnormalize.pkl`` with ``--normalize``. Every model
+  (or ``interrupted_model.zip``), and ``vecnormalize.npz`` with ``--normalize``. Every model
   file is written atomically.
 * Exit codes of the command: 0 finished, 130 SIGINT, 143 SIGTERM (a loadable
   ``interrupted_model.zip`` is saved first), 2 bad arguments or checkpoint.

@@ -24,7 +24,10 @@ class _EveryNSteps(BaseCallback):
         self._next = 0
 
     def _init_callback(self) -> None:
-        self._next = (self.num_timesteps // self.freq + 1) * self.freq if self.freq > 0 else 0
+        # The model's count: this callback's own num_timesteps is only set at the first step,
+        # and after a resume the next firing is the next multiple of freq, not the first step.
+        n = int(self.model.num_timesteps)
+        self._next = (n // self.freq + 1) * self.freq if self.freq > 0 else 0
 
     def _on_step(self) -> bool:
         if self.freq > 0 and self.num_timesteps >= self._next:
@@ -37,7 +40,7 @@ class _EveryNSteps(BaseCallback):
 
 
 class AtomicCheckpointCallback(_EveryNSteps):
-    """``<prefix>_<N>_steps.zip`` and ``<prefix>_vecnormalize_<N>_steps.pkl``, atomically."""
+    """``<prefix>_<N>_steps.zip`` and ``<prefix>_vecnormalize_<N>_steps.npz``, atomically."""
 
     def __init__(self, save_freq: int, save_path: str | os.PathLike[str], name_prefix: str):
         super().__init__(save_freq)
@@ -50,7 +53,7 @@ class AtomicCheckpointCallback(_EveryNSteps):
         venv = self.model.get_vec_normalize_env()
         if venv is not None:
             save_vecnormalize_atomic(
-                venv, self.save_path / f"{self.name_prefix}_vecnormalize_{n}_steps.pkl"
+                venv, self.save_path / f"{self.name_prefix}_vecnormalize_{n}_steps.npz"
             )
         return True
 
@@ -59,7 +62,12 @@ class SuccessEvalCallback(_EveryNSteps):
     """Evaluate every ``eval_freq`` steps on ``eval_env`` (reseeded to ``eval_seed`` each time, so
     every evaluation sees the same episodes); keep ``best_model.zip`` by success rate (ties broken
     by mean reward) and ``evaluations.npz`` with ``timesteps``, ``success_rate``,
-    ``mean_reward``, ``results`` (episode returns), ``ep_lengths`` and ``successes``."""
+    ``mean_reward``, ``results`` (episode returns), ``ep_lengths`` and ``successes``.
+
+    With ``resume=True`` an ``evaluations.npz`` already in ``log_path`` is continued: its
+    entries up to the model's step count are kept (later ones belong to a run that was not
+    continued) and the best score is the best of all its entries, so that ``best_model.zip``
+    is only replaced by a better model."""
 
     def __init__(
         self,
@@ -70,8 +78,10 @@ class SuccessEvalCallback(_EveryNSteps):
         eval_seed: int,
         deterministic: bool = True,
         verbose: int = 0,
+        resume: bool = False,
     ):
         super().__init__(eval_freq, verbose)
+        self.resume = bool(resume)
         self.eval_env = eval_env
         self.n_eval_episodes = int(n_eval_episodes)
         self.log_path = Path(log_path)
@@ -82,6 +92,20 @@ class SuccessEvalCallback(_EveryNSteps):
             k: [] for k in ("timesteps", "success_rate", "mean_reward", "results", "ep_lengths")
         }
         self.history["successes"] = []
+
+    def _init_callback(self) -> None:
+        super()._init_callback()
+        path = self.log_path / "evaluations.npz"
+        if not (self.resume and path.is_file()):
+            return
+        with np.load(path, allow_pickle=False) as old:
+            saved = {k: old[k] for k in self.history}
+        if len(saved["success_rate"]):
+            best = int(np.lexsort((saved["mean_reward"], saved["success_rate"]))[-1])
+            self.best = (float(saved["success_rate"][best]), float(saved["mean_reward"][best]))
+        keep = saved["timesteps"] <= int(self.model.num_timesteps)
+        for k, v in saved.items():
+            self.history[k] = [x.tolist() if isinstance(x, np.ndarray) else x for x in v[keep]]
 
     def evaluate_now(self) -> dict[str, float]:
         if isinstance(self.eval_env, VecNormalize) or self.model.get_vec_normalize_env():
@@ -135,5 +159,5 @@ class SuccessEvalCallback(_EveryNSteps):
             save_model_atomic(self.model, self.log_path / "best_model.zip")
             venv = self.model.get_vec_normalize_env()
             if venv is not None:
-                save_vecnormalize_atomic(venv, self.log_path / "best_vecnormalize.pkl")
+                save_vecnormalize_atomic(venv, self.log_path / "best_vecnormalize.npz")
         return True

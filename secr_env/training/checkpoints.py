@@ -6,8 +6,12 @@ import json
 import os
 import pickle
 import zipfile
+from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
+
+import numpy as np
 
 from secr_env._io import atomic_path
 
@@ -33,41 +37,194 @@ def save_model_atomic(model: Any, path: str | os.PathLike[str]) -> Path:
     return path
 
 
+#: What a checkpoint file is, for help texts and docs.
+TRUST_NOTE = (
+    "stable-baselines3 checkpoints (.zip) contain pickled Python objects: load only files you "
+    "trust; share policies as the NumPy .npz of 'secr-env export'"
+)
+_STATS_FIELDS = {
+    "obs_mean": 1,
+    "obs_var": 1,
+    "obs_count": 0,
+    "ret_mean": 0,
+    "ret_var": 0,
+    "ret_count": 0,
+    "clip_obs": 0,
+    "clip_reward": 0,
+    "gamma": 0,
+    "epsilon": 0,
+    "norm_obs": 0,
+    "norm_reward": 0,
+}
+
+
+@dataclass(frozen=True)
+class NormalizationStats:
+    """VecNormalize's running statistics without its env, stored as a NumPy ``.npz`` (no
+    pickle): everything evaluation, export and a resumed training need."""
+
+    obs_mean: np.ndarray
+    obs_var: np.ndarray
+    obs_count: float
+    ret_mean: float
+    ret_var: float
+    ret_count: float
+    clip_obs: float
+    clip_reward: float
+    gamma: float
+    epsilon: float
+    norm_obs: bool
+    norm_reward: bool
+
+    @classmethod
+    def from_vecnormalize(cls, vn: Any) -> NormalizationStats:
+        if isinstance(vn.obs_rms, dict):
+            raise ValueError("dict observation spaces are not supported")
+        return cls(
+            obs_mean=np.array(vn.obs_rms.mean, dtype=np.float64),
+            obs_var=np.array(vn.obs_rms.var, dtype=np.float64),
+            obs_count=float(vn.obs_rms.count),
+            ret_mean=float(np.asarray(vn.ret_rms.mean)),
+            ret_var=float(np.asarray(vn.ret_rms.var)),
+            ret_count=float(vn.ret_rms.count),
+            clip_obs=float(vn.clip_obs),
+            clip_reward=float(vn.clip_reward),
+            gamma=float(vn.gamma),
+            epsilon=float(vn.epsilon),
+            norm_obs=bool(vn.norm_obs),
+            norm_reward=bool(vn.norm_reward),
+        )
+
+    @property
+    def obs_rms(self) -> Any:
+        """The observation statistics as VecNormalize's ``obs_rms`` (``mean``, ``var``,
+        ``count``)."""
+        return SimpleNamespace(mean=self.obs_mean, var=self.obs_var, count=self.obs_count)
+
+    def normalize_obs(self, obs: np.ndarray) -> np.ndarray:
+        """VecNormalize's observation normalisation (the same arithmetic, float32 out); the
+        identity when ``norm_obs`` is False."""
+        if not self.norm_obs:
+            return obs
+        z = (obs - self.obs_mean) / np.sqrt(self.obs_var + self.epsilon)
+        return np.clip(z, -self.clip_obs, self.clip_obs).astype(np.float32)
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the statistics to ``path`` (``.npz``, atomically)."""
+        path = Path(path)
+        if path.suffix != ".npz":
+            raise ValueError(f"invalid path={str(path)!r}: allowed a path ending in .npz")
+        with atomic_path(path) as tmp, open(tmp, "wb") as f:
+            np.savez(f, **{k: np.asarray(getattr(self, k)) for k in _STATS_FIELDS})
+        return path
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> NormalizationStats:
+        """Read statistics written by :meth:`save` (never unpickles); ValueError for a file
+        that is not one."""
+        path = Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"no normalisation statistics at {path}")
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                values = {k: np.asarray(z[k]) for k in _STATS_FIELDS}
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+            raise ValueError(
+                f"{path} is not a valid normalisation statistics file: {type(exc).__name__}: {exc}"
+            ) from exc
+        for k, ndim in _STATS_FIELDS.items():
+            v = values[k]
+            if v.ndim != ndim or not np.all(np.isfinite(v.astype(np.float64))):
+                raise ValueError(f"{path} is not a valid normalisation statistics file: {k}")
+        if values["obs_mean"].shape != values["obs_var"].shape:
+            raise ValueError(f"{path} is not a valid normalisation statistics file: obs shapes")
+        scalars = {
+            k: (bool(v) if k.startswith("norm_") else float(v))
+            for k, v in values.items()
+            if _STATS_FIELDS[k] == 0
+        }
+        return cls(
+            obs_mean=values["obs_mean"].astype(np.float64),
+            obs_var=values["obs_var"].astype(np.float64),
+            **scalars,
+        )
+
+    def to_vecnormalize(self, venv: Any, training: bool = True) -> Any:
+        """A ``VecNormalize`` around ``venv`` that continues from these statistics."""
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        vn = VecNormalize(
+            venv,
+            training=training,
+            norm_obs=self.norm_obs,
+            norm_reward=self.norm_reward,
+            clip_obs=self.clip_obs,
+            clip_reward=self.clip_reward,
+            gamma=self.gamma,
+            epsilon=self.epsilon,
+        )
+        if vn.obs_rms.mean.shape != self.obs_mean.shape:
+            raise ValueError(
+                f"normalisation statistics of shape {self.obs_mean.shape} for observations of "
+                f"shape {vn.obs_rms.mean.shape}"
+            )
+        vn.obs_rms.mean, vn.obs_rms.var = self.obs_mean.copy(), self.obs_var.copy()
+        vn.obs_rms.count = self.obs_count
+        vn.ret_rms.mean, vn.ret_rms.var = np.float64(self.ret_mean), np.float64(self.ret_var)
+        vn.ret_rms.count = self.ret_count
+        return vn
+
+
 def save_vecnormalize_atomic(venv: Any, path: str | os.PathLike[str]) -> Path:
-    with atomic_path(path) as tmp:
-        venv.save(tmp)
-    return Path(path)
+    """``venv``'s statistics as :class:`NormalizationStats` at ``path`` (``.npz``)."""
+    return NormalizationStats.from_vecnormalize(venv).save(path)
 
 
 def vecnormalize_path_for(model_path: str | os.PathLike[str]) -> Path | None:
-    """Statistics saved with a checkpoint: ``<algo>_vecnormalize_<N>_steps.pkl`` for
-    ``<algo>_<N>_steps.zip``, ``<name>_vecnormalize.pkl`` for ``<name>_model.zip`` where it
-    exists, else ``vecnormalize.pkl`` in the same directory; None if none exists."""
+    """Statistics saved with a checkpoint: ``<algo>_vecnormalize_<N>_steps.npz`` for
+    ``<algo>_<N>_steps.zip``, ``<name>_vecnormalize.npz`` for ``<name>_model.zip`` where it
+    exists, else ``vecnormalize.npz`` in the same directory; None if none exists. Pickled
+    ``.pkl`` statistics (older runs) are never picked up here: pass them explicitly."""
     p = Path(model_path)
     parts = p.stem.split("_")
     if len(parts) == 3 and parts[2] == "steps":
-        candidate = p.with_name(f"{parts[0]}_vecnormalize_{parts[1]}_steps.pkl")
+        candidate = p.with_name(f"{parts[0]}_vecnormalize_{parts[1]}_steps.npz")
         if candidate.is_file():
             return candidate
-    if p.stem.endswith("_model"):  # best_model -> best_vecnormalize.pkl, pretrained_model -> ...
-        candidate = p.with_name(f"{p.stem[: -len('_model')]}_vecnormalize.pkl")
+    if p.stem.endswith("_model"):  # best_model -> best_vecnormalize.npz, pretrained_model -> ...
+        candidate = p.with_name(f"{p.stem[: -len('_model')]}_vecnormalize.npz")
         if candidate.is_file():
             return candidate
-    candidate = p.with_name("vecnormalize.pkl")
+    candidate = p.with_name("vecnormalize.npz")
     return candidate if candidate.is_file() else None
 
 
-def load_vecnormalize_stats(model_path: str | os.PathLike[str]) -> Any:
-    """The VecNormalize saved with ``model_path`` (see :func:`vecnormalize_path_for`), frozen
-    (``training=False``), or None. Without a venv: only its statistics and ``normalize_obs``
-    are usable, which is all that evaluation and export need."""
-    vn_path = vecnormalize_path_for(model_path)
-    if vn_path is None:
-        return None
-    with open(vn_path, "rb") as f:
-        vn = pickle.load(f)  # noqa: S301 - our own training output
-    vn.training = False
-    return vn
+def load_vecnormalize_stats(
+    model_path: str | os.PathLike[str], path: str | os.PathLike[str] | None = None
+) -> NormalizationStats | None:
+    """The normalisation statistics of ``model_path``: ``path`` when given, else the ``.npz``
+    saved next to it (:func:`vecnormalize_path_for`), else None.
+
+    ``path`` may be a pickled VecNormalize (``.pkl``, what secr-env wrote before
+    :class:`NormalizationStats`): it is unpickled only because it was named explicitly, so
+    pass only files you trust. A corrupt file raises ValueError.
+    """
+    if path is None:
+        found = vecnormalize_path_for(model_path)
+        return None if found is None else NormalizationStats.load(found)
+    p = Path(path)
+    if p.suffix != ".pkl":
+        return NormalizationStats.load(p)
+    if not p.is_file():
+        raise FileNotFoundError(f"no normalisation statistics at {p}")
+    try:
+        with open(p, "rb") as f:
+            vn = pickle.load(f)  # noqa: S301 - named explicitly by the user
+        return NormalizationStats.from_vecnormalize(vn)
+    except (pickle.UnpicklingError, EOFError, AttributeError, ValueError, TypeError) as exc:
+        raise ValueError(
+            f"{p} is not a valid pickled VecNormalize: {type(exc).__name__}: {exc}"
+        ) from exc
 
 
 def infer_algo(model_path: str | os.PathLike[str]) -> str:

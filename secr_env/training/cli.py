@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from secr_env.cli import PROG, ArgumentParser, SubParsers, run_command
+from secr_env.training.checkpoints import TRUST_NOTE
 from secr_env.training.envs import VEC_BACKENDS
 from secr_env.training.hyperparams import ALGOS
 
@@ -25,6 +26,16 @@ def _json_dict(text: str) -> dict:
     return value
 
 
+def _add_vecnormalize_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--vecnormalize",
+        default=None,
+        metavar="STATS",
+        help="normalisation statistics (.npz; a pickled .pkl only if you trust it); default: "
+        "the .npz saved next to the model",
+    )
+
+
 def _add_train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--env", required=True, help="env id, e.g. SECR-Bend-v0")
     p.add_argument("--algo", choices=ALGOS, default="ppo")
@@ -37,7 +48,19 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--save-freq", type=int, default=0, help="checkpoint every N env steps")
     p.add_argument("--eval-freq", type=int, default=0, help="evaluate every N env steps")
     p.add_argument("--eval-episodes", type=int, default=10)
-    p.add_argument("--resume", default=None, metavar="CHECKPOINT")
+    p.add_argument(
+        "--resume",
+        default=None,
+        metavar="CHECKPOINT",
+        help="continue from this .zip (pickled objects inside: load only checkpoints you trust)",
+    )
+    p.add_argument(
+        "--vecnormalize",
+        default=None,
+        metavar="STATS",
+        help="with --resume: normalisation statistics to continue (.npz; a pickled .pkl only "
+        "if you trust it); default: the .npz saved next to the checkpoint",
+    )
     p.add_argument("--device", choices=("cpu", "auto"), default="cpu")
     p.add_argument(
         "--normalize", action="store_true", default=None, help="VecNormalize (default: YAML)"
@@ -88,6 +111,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         eval_freq=args.eval_freq,
         eval_episodes=args.eval_episodes,
         resume=args.resume,
+        vecnormalize=args.vecnormalize,
         device=args.device,
         normalize=args.normalize,
         progress=not args.no_progress,
@@ -134,6 +158,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         env_kwargs=args.env_kwargs,
         deterministic=not args.stochastic,
         device=args.device,
+        vecnormalize=args.vecnormalize,
     )
     if args.json:
         print(json.dumps(r, indent=2))
@@ -144,9 +169,14 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     """Register ``evaluate`` (``set_defaults(func=...)``, the function returns the exit code)."""
-    p = subparsers.add_parser("evaluate", help="evaluate a saved policy (success rate, 95%% CI)")
+    p = subparsers.add_parser(
+        "evaluate",
+        help="evaluate a saved policy (success rate, 95%% CI)",
+        description=f"Evaluate a saved policy. {TRUST_NOTE}.",
+    )
     what = (
-        "a .zip saved by training, a .npz policy file, or 'shipped' (the policy shipped for --env)"
+        "a .zip saved by training (load only checkpoints you trust), a .npz policy file, or "
+        "'shipped' (the policy shipped for --env)"
     )
     p.add_argument("model", nargs="?", help=what)
     p.add_argument("--model", dest="model_flag", metavar="MODEL", help="same as MODEL")
@@ -161,6 +191,7 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     p.add_argument("--stochastic", action="store_true", help="sample actions")
     p.add_argument("--device", choices=("cpu", "auto"), default="cpu")
     p.add_argument("--json", action="store_true", help="print the full report as JSON")
+    _add_vecnormalize_arg(p)
     p.set_defaults(func=_cmd_evaluate)
     return p
 
@@ -177,7 +208,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
     if not env_id:
         raise ValueError("no --env given and no config.json next to the model")
     meta = {"env_id": env_id, "env_kwargs": env_kwargs, "source": Path(args.model).name}
-    actor = export_policy(args.model, args.output, meta)
+    actor = export_policy(args.model, args.output, meta, vecnormalize=args.vecnormalize)
     if args.test_episodes > 0:
         # Recorded so that a test can re-run exactly these episodes (see tests).
         r = evaluate(args.output, env_id, episodes=args.test_episodes, seed=args.test_seed)
@@ -196,8 +227,12 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 def add_export_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     """Register ``export``: an SB3 checkpoint to a NumPy policy file (no torch needed to run)."""
-    p = subparsers.add_parser("export", help="export a trained policy to a NumPy .npz file")
-    p.add_argument("model", help="a .zip saved by training")
+    p = subparsers.add_parser(
+        "export",
+        help="export a trained policy to a NumPy .npz file",
+        description=f"Export a trained policy to a NumPy .npz file. {TRUST_NOTE}.",
+    )
+    p.add_argument("model", help="a .zip saved by training (load only checkpoints you trust)")
     p.add_argument("output", help="the .npz to write (atomically)")
     p.add_argument("--env", default=None, help="default: from config.json next to the model")
     p.add_argument("--env-kwargs", type=_json_dict, default=None)
@@ -208,6 +243,7 @@ def add_export_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         help="run this many episodes of the exported policy and record the success rate",
     )
     p.add_argument("--test-seed", type=int, default=1000, help="seed of the first test episode")
+    _add_vecnormalize_arg(p)
     p.set_defaults(func=_cmd_export)
     return p
 

@@ -61,11 +61,14 @@ def evaluate(
     env_kwargs: dict[str, Any] | None = None,
     deterministic: bool = True,
     device: str = "cpu",
+    vecnormalize: str | os.PathLike[str] | None = None,
 ) -> dict[str, Any]:
     """Run ``episodes`` episodes of a saved policy, episode ``i`` reset with seed ``seed + i``.
 
-    ``model_path``: an SB3 checkpoint (``.zip``; VecNormalize statistics next to it are applied,
-    frozen; ``algo`` is read from it), a NumPy policy file (``.npz``, see
+    ``model_path``: an SB3 checkpoint (``.zip``, which contains pickled objects: load only
+    checkpoints you trust; the ``.npz`` normalisation statistics next to it, or
+    ``vecnormalize`` when given, are applied, frozen; ``algo`` is read from it), a NumPy
+    policy file (``.npz``, see
     :mod:`secr_env.policies.trained`), or ``"shipped"`` for the policy shipped for ``env_id``.
     ``env_id``/``env_kwargs`` default to those in the run's ``config.json`` next to the model
     (or the policy file's metadata). Actions are deterministic by default. ``video``: an MP4
@@ -79,7 +82,14 @@ def evaluate(
 
     check_int("episodes", episodes, 1)
     check_video_backend(video)
-    policy = load_policy(model_path, env_id, algo=algo, device=device, deterministic=deterministic)
+    policy = load_policy(
+        model_path,
+        env_id,
+        algo=algo,
+        device=device,
+        deterministic=deterministic,
+        vecnormalize=vecnormalize,
+    )
     env_id = env_id or policy.env_id
     if env_kwargs is None:
         env_kwargs = dict(policy.env_kwargs)
@@ -155,12 +165,16 @@ class SB3Policy:
         *,
         device: str = "cpu",
         deterministic: bool = True,
+        vecnormalize: str | os.PathLike[str] | None = None,
     ) -> SB3Policy:
-        """Load a checkpoint (``.zip``) and the VecNormalize statistics saved next to it."""
+        """Load a checkpoint (``.zip``: pickled objects inside, load only files you trust)
+        and its normalisation statistics (:func:`~secr_env.training.checkpoints.
+        load_vecnormalize_stats`: ``vecnormalize``, else the ``.npz`` saved next to it)."""
         from secr_env.training.checkpoints import load_model, load_vecnormalize_stats
 
+        stats = load_vecnormalize_stats(path, vecnormalize)  # checked before the model loads
         model = load_model(path, algo, device=device)
-        return cls(model, load_vecnormalize_stats(path), deterministic)
+        return cls(model, stats, deterministic)
 
     def reset(self) -> None:
         """Nothing to reset (the MLP policies have no memory)."""
@@ -205,6 +219,7 @@ def load_policy(
     algo: str | None = None,
     device: str = "cpu",
     deterministic: bool = True,
+    vecnormalize: str | os.PathLike[str] | None = None,
 ) -> LoadedPolicy:
     """Load an SB3 checkpoint (``.zip``, with its frozen VecNormalize statistics, as an
     :class:`SB3Policy`), a NumPy policy file (``.npz``, an
@@ -221,7 +236,9 @@ def load_policy(
         actor = MlpActor.load(path)
         meta = actor.metadata
         return LoadedPolicy(actor, path, meta.get("env_id"), dict(meta.get("env_kwargs") or {}))
-    sb3 = SB3Policy.load(path, algo, device=device, deterministic=deterministic)
+    sb3 = SB3Policy.load(
+        path, algo, device=device, deterministic=deterministic, vecnormalize=vecnormalize
+    )
     args = run_config(path).get("args", {})
     return LoadedPolicy(sb3, path, args.get("env"), dict(args.get("env_kwargs") or {}))
 

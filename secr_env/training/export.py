@@ -98,20 +98,23 @@ def export_policy(
     model_path: str | os.PathLike[str],
     out_path: str | os.PathLike[str],
     metadata: dict[str, Any] | None = None,
+    vecnormalize: str | os.PathLike[str] | None = None,
 ) -> MlpActor:
     """Write the actor of the checkpoint ``model_path`` to ``out_path`` (``.npz``, atomically).
 
-    The VecNormalize statistics saved next to the checkpoint (see
-    :func:`secr_env.training.checkpoints.vecnormalize_path_for`) are included when present.
+    The normalisation statistics (``vecnormalize``, else the ``.npz`` saved next to the
+    checkpoint, see :func:`secr_env.training.checkpoints.load_vecnormalize_stats`) are
+    included when present. The checkpoint contains pickled objects: export only checkpoints
+    you trust; the ``.npz`` it writes is safe to share.
     """
     from secr_env.training.checkpoints import load_model, load_vecnormalize_stats
 
     out = Path(out_path)
     if out.suffix != ".npz":
         raise ValueError(f"invalid out_path={str(out)!r}: allowed a path ending in .npz")
+    vn = load_vecnormalize_stats(model_path, vecnormalize)
     model = load_model(model_path)
     obs_rms, clip_obs, eps = None, 10.0, 1e-8
-    vn = load_vecnormalize_stats(model_path)
     if vn is not None and vn.norm_obs:
         obs_rms, clip_obs, eps = vn.obs_rms, float(vn.clip_obs), float(vn.epsilon)
     actor = actor_from_model(model, obs_rms, clip_obs, eps, metadata)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import os
+import re
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -34,11 +35,31 @@ def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+_ENV_ID = re.compile(r"^([\w.-]+/)?[\w.-]+-v\d+$")
+
+
 def _select(data: dict[str, Any], env_id: str, source: str) -> dict[str, Any]:
-    """``default`` merged with the entry for ``env_id``; a flat mapping is used as is."""
-    keyed = "default" in data or env_id in data
+    """``default`` merged with the entry for ``env_id``; a flat mapping is used as is.
+
+    A file is keyed when it has a ``default`` entry or any top-level key that is an env id
+    (``Name-vN``); a keyed file without an entry for ``env_id`` gives its ``default`` (and
+    ValueError when it has none, rather than passing the other ids' entries on as
+    hyper-parameters).
+    """
+    ids = sorted(k for k in data if isinstance(k, str) and _ENV_ID.match(k))
+    keyed = "default" in data or bool(ids)
     if not keyed:
         return copy.deepcopy(data)
+    if env_id not in data and "default" not in data:
+        raise ValueError(
+            f"{source}: no entry for {env_id!r} and no 'default' entry (its entries: {ids})"
+        )
+    stray = sorted(set(data) - set(ids) - {"default"})
+    if stray:
+        raise ValueError(
+            f"{source}: keyed by env id, but {stray} are neither env ids nor 'default' "
+            "(put hyper-parameters under 'default' or an id)"
+        )
     default = data.get("default") or {}
     entry = data.get(env_id) or {}
     for name, value in (("default", default), (env_id, entry)):

@@ -38,6 +38,9 @@ class TrainConfig:
     eval_freq: int = 0  # total env steps between evaluations; 0: none
     eval_episodes: int = 10
     resume: str | None = None
+    #: Normalisation statistics to resume with (``.npz``, or a pickled ``.pkl`` you trust);
+    #: None: the ``.npz`` saved next to ``resume``.
+    vecnormalize: str | None = None
     device: str = "cpu"
     normalize: bool | None = None  # None: the hyper-parameters' normalize
     progress: bool = True
@@ -72,6 +75,21 @@ class TrainConfig:
         from secr_env.policies.rollout import make_env
 
         make_env(self.env, **self.env_kwargs).close()
+
+
+def _with_previous_config(path: Path, config: dict[str, Any], resuming: bool) -> dict[str, Any]:
+    """The run's ``config.json`` content: ``config``, or when resuming into a run directory
+    that has one, the first run's record with this start appended to its ``"resumes"``."""
+    if not (resuming and path.is_file()):
+        return config
+    try:
+        first = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return config  # unreadable: the new record replaces it
+    if not isinstance(first, dict):
+        return config
+    first.setdefault("resumes", []).append(config)
+    return first
 
 
 @dataclasses.dataclass
@@ -112,8 +130,8 @@ def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
     save_model_atomic(model, run_dir / "pretrained_model.zip")
     vn = model.get_vec_normalize_env()
     if vn is not None:
-        # Its own name: the run's vecnormalize.pkl is rewritten at the end of training.
-        save_vecnormalize_atomic(vn, run_dir / "pretrained_vecnormalize.pkl")
+        # Its own name: the run's vecnormalize.npz is rewritten at the end of training.
+        save_vecnormalize_atomic(vn, run_dir / "pretrained_vecnormalize.npz")
 
 
 def run_dir_for(cfg: TrainConfig) -> Path:
@@ -192,14 +210,17 @@ def train(cfg: TrainConfig) -> TrainResult:
         algo_class,
         infer_algo,
         load_model,
+        load_vecnormalize_stats,
         save_model_atomic,
         save_vecnormalize_atomic,
-        vecnormalize_path_for,
     )
     from secr_env.training.envs import make_vec_env
 
+    if cfg.vecnormalize is not None and cfg.resume is None:
+        raise ValueError("vecnormalize is for resuming: give resume too")
     if cfg.resume is not None:
         resumed_algo = infer_algo(cfg.resume)  # validates the checkpoint before anything starts
+        load_vecnormalize_stats(cfg.resume, cfg.vecnormalize)  # and its statistics
         if resumed_algo != cfg.algo:
             raise ValueError(f"checkpoint {cfg.resume} is a {resumed_algo} model, not {cfg.algo}")
     if cfg.tensorboard and importlib.util.find_spec("tensorboard") is None:
@@ -230,12 +251,12 @@ def train(cfg: TrainConfig) -> TrainResult:
             vec_backend=cfg.vec_backend,
         )
         if normalize:
-            vn_path = vecnormalize_path_for(cfg.resume) if cfg.resume else None
-            if vn_path is not None:
-                venv = VecNormalize.load(str(vn_path), venv)
-                venv.training = True
-            else:
-                venv = VecNormalize(venv, **norm_kwargs)
+            stats = load_vecnormalize_stats(cfg.resume, cfg.vecnormalize) if cfg.resume else None
+            venv = (
+                stats.to_vecnormalize(venv)
+                if stats is not None
+                else VecNormalize(venv, **norm_kwargs)
+            )
         tb_dir = str(run_dir / "tensorboard") if cfg.tensorboard else None
         if cfg.resume is not None:
             model = load_model(cfg.resume, cfg.algo, env=venv, device=cfg.device)
@@ -270,6 +291,7 @@ def train(cfg: TrainConfig) -> TrainResult:
                     run_dir,
                     eval_seed=cfg.seed + 10_000,
                     verbose=cfg.verbose,
+                    resume=cfg.resume is not None,
                 )
             )
         progress = cfg.progress and _progress_available()
@@ -291,6 +313,7 @@ def train(cfg: TrainConfig) -> TrainResult:
             "torch_threads": torch.get_num_threads(),
             "python": sys.version.split()[0],
         }
+        config = _with_previous_config(run_dir / "config.json", config, cfg.resume is not None)
         write_text_atomic(
             run_dir / "config.json", json.dumps(config, indent=2, sort_keys=True, default=str)
         )
@@ -314,7 +337,7 @@ def train(cfg: TrainConfig) -> TrainResult:
                 model_path = save_model_atomic(model, run_dir / name)
                 vn = model.get_vec_normalize_env()
                 if vn is not None:
-                    save_vecnormalize_atomic(vn, run_dir / "vecnormalize.pkl")
+                    save_vecnormalize_atomic(vn, run_dir / "vecnormalize.npz")
             _close(venv)
             _close(eval_env)
         finally:
