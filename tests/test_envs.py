@@ -367,3 +367,16 @@ def test_env_id_table():
     for bad in (("octopus", "Bend"), ("secr", "Swim"), ("secr_planar", "Contract")):
         with pytest.raises(ValueError, match="invalid"):
             env_id(*bad)
+
+
+@pytest.mark.parametrize(
+    ("env_id", "kwargs", "match"),
+    [
+        ("SECR-Bend-v0", {"width": 0}, "width=0"),
+        ("SECR-Bend-v0", {"height": -5}, "height=-5"),
+        ("SECR-Grasp-v0", {"randomize": "False"}, "randomize='False'"),
+    ],
+)
+def test_bad_env_arguments_raise_at_construction(env_id, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        gym.make(env_id, **kwargs)

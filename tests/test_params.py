@@ -1,9 +1,12 @@
 import math
 
+import mujoco
+import numpy as np
 import pytest
 
 from secr_env.model import RobotParams, build_model, preset
 from secr_env.model.params import PRESETS
+from secr_env.sim import RobotIndex
 
 
 def test_secr_matches_paper_dimensions():
@@ -74,6 +77,13 @@ def test_params_are_frozen_and_replace_validates():
         ("timestep_s", 0.0, "timestep_s"),
         ("damping_time_s", -0.1, "damping_time_s"),
         ("tendon_damping_n_s_m", -1.0, "tendon_damping_n_s_m"),
+        # Edges that passed construction and failed in MuJoCo's compiler or at reset:
+        ("contraction_ratio", 0.0, "contraction_ratio"),  # an empty slide range
+        ("damping_time_s", 0.0, "damping_time_s"),  # undamped: diverged at reset
+        ("timestep_s", 0.01, "timestep_s"),  # diverged at reset
+        ("n_disks", 60, "n_disks=60"),  # tip disks below MuJoCo's smallest mass
+        ("contraction_joints", "no", "contraction_joints"),
+        ("rolling_radius_m", 0.003, "tendon_offset_m"),  # the notches would not pull it
     ],
 )
 def test_bad_parameter_raises_value_error_naming_it(field, value, match):
@@ -97,3 +107,87 @@ def test_valid_edge_values_build_and_simulate(overrides, make_sim):
     assert all(math.isfinite(x) for x in sim.data.qpos)
     assert RobotParams(**overrides).n_disks >= 2
     assert build_model(sim.params).nu == 6
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("damping_time_s", 0.01), ("timestep_s", 0.005), ("n_disks", 27), ("contraction_ratio", 1e-3)],
+)
+def test_range_edges_build_and_simulate(field, value, make_sim):
+    sim = make_sim("secr", **{field: value})
+    rng = np.random.default_rng(0)
+    lo, hi = sim.model.actuator_ctrlrange[sim.idx.actuator].T
+    for _ in range(10):
+        sim.idx.write_servo_ctrl(sim.data.ctrl, rng.uniform(lo, hi))
+        sim.step(0.1)
+    assert sim.warnings() == 0
+    assert np.all(np.isfinite(sim.data.qpos))
+
+
+# Every real field's validated range (log-uniform where it spans decades): the fuzz draws
+# inside them, so each drawn value passes its own check; cross-field rules may still reject.
+_FUZZ_RANGES = {
+    "k": (0.5, 1.0, False),
+    "rolling_radius_m": (1e-3, 0.2, True),
+    "outer_radius_m": (1e-3, 0.3, True),
+    "lumen_radius_m": (1e-4, 0.2, True),
+    "tendon_offset_m": (1e-4, 0.3, True),
+    "tendon_hole_radius_m": (1e-5, 1e-2, True),
+    "notch_angle_rad": (0.01, math.pi / 2, False),
+    "contraction_ratio": (1e-3, 0.499, False),
+    "youngs_modulus_pa": (1e3, 1e12, True),
+    "poisson_ratio": (-0.99, 0.49, False),
+    "density_kg_m3": (1.0, 1e5, True),
+    "solid_fraction": (0.01, 1.0, False),
+    "bridge_thickness_ratio": (0.01, 1.0, False),
+    "bridge_length_ratio": (0.01, 2.0, False),
+    "damping_time_s": (0.01, 10.0, True),
+    "tpu_friction": (0.0, 10.0, False),
+    "contact_patch_ratio": (0.0, 2.0, False),
+    "bend_tendon_azimuth_rad": (-6.28, 6.28, False),
+    "pulley_radius_m": (1e-3, 0.5, True),
+    "stall_torque_nm": (1e-3, 1e4, True),
+    "servo_speed_rad_s": (1e-2, 1e4, True),
+    "servo_time_constant_s": (0.0, 1.0, False),
+    "tendon_stiffness_n_m": (1.0, 1e9, True),
+    "tendon_damping_n_s_m": (0.0, 1e7, False),
+    "tendon_armature_kg": (0.0, 1e3, False),
+    "timestep_s": (1e-4, 0.005, True),
+    "contact_time_constant_s": (0.0, 1.0, False),
+}
+
+
+def test_fuzz_parameters_inside_their_ranges_build_and_step():
+    """300 seeded random designs (half the fields drawn inside their validated ranges, the
+    rest at the SECR defaults): each either raises ValueError at construction or compiles
+    and takes 100 physics steps of random servo commands without an exception."""
+    rng = np.random.default_rng(2026)
+    built = 0
+    for _ in range(300):
+        kw = {}
+        for name, (lo, hi, log) in _FUZZ_RANGES.items():
+            if rng.random() < 0.5:
+                continue
+            u = rng.uniform(math.log(lo), math.log(hi)) if log else rng.uniform(lo, hi)
+            kw[name] = float(math.exp(u) if log else u)
+        if rng.random() < 0.3:
+            kw["n_disks"] = int(rng.integers(2, 40))
+        if rng.random() < 0.3:
+            kw["rolling_axes"] = str(rng.choice(["one", "two"]))
+        if rng.random() < 0.3:
+            kw["contraction_joints"] = bool(rng.random() < 0.5)
+        if rng.random() < 0.3:
+            kw["stiffness_law"] = str(rng.choice(["material", "uniform"]))
+        try:
+            p = RobotParams(**kw)
+        except ValueError:
+            continue
+        model = build_model(p, scene=False)
+        data = mujoco.MjData(model)
+        idx = RobotIndex.from_model(model, p)
+        lo, hi = model.actuator_ctrlrange[idx.actuator].T
+        for _ in range(100):
+            idx.write_servo_ctrl(data.ctrl, rng.uniform(lo, hi))
+            mujoco.mj_step(model, data)
+        built += 1
+    assert built >= 50  # the cross-field rules leave enough designs to mean something

@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from secr_env._checks import check_real
+from secr_env._checks import check_int, check_real
 from secr_env.model.params import RobotParams, preset
 from secr_env.sim.simulation import SceneHook, Simulation, frame_skip_for
 from secr_env.sim.state import BatchState
@@ -81,6 +81,8 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         }
         if not isinstance(multiccd, (bool, np.bool_)):
             raise ValueError(f"invalid multiccd={multiccd!r}: allowed True or False")
+        check_int("width", width, 1)
+        check_int("height", height, 1)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"invalid render_mode={render_mode!r}: allowed "

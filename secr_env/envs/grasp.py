@@ -110,6 +110,8 @@ class GraspEnv(RollingDiskEnv):
             control=w_control,
         )
         self.object_choice = object
+        if not isinstance(randomize, (bool, np.bool_)):
+            raise ValueError(f"invalid randomize={randomize!r}: allowed True or False")
         self.randomize = bool(randomize)
         self.grasp_time_s, self.hold_time_s = float(grasp_time_s), float(hold_time_s)
         merged = {"stiffness_law": "uniform", **(robot or {})}

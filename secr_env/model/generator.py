@@ -224,10 +224,16 @@ def servo_step_response(p: RobotParams, t_s: np.ndarray) -> np.ndarray:
     return out
 
 
+# Floors well above MuJoCo's mjMINVAL (1e-15) and far below any preset's smallest body (the
+# SECR's intermediate tip body: 1.1e-6 kg, 1e-11 kg m^2): light or tiny designs still compile.
+_MIN_BODY_MASS_KG = 1e-9
+_MIN_BODY_INERTIA_KG_M2 = 1e-14
+
+
 def _set_inertial(body: mujoco.MjsBody, mass: float, inertia: np.ndarray) -> None:
     body.explicitinertial = True
-    body.mass = mass
-    body.inertia = inertia
+    body.mass = max(mass, _MIN_BODY_MASS_KG)
+    body.inertia = np.maximum(inertia, _MIN_BODY_INERTIA_KG_M2)
     body.ipos = [0.0, 0.0, 0.0]
 
 

@@ -109,7 +109,8 @@ class RobotParams:
     bridge_length_ratio: float = 0.33
     """Flexure bridge axial length over the joint's rolling radius."""
     damping_time_s: float = 0.2
-    """Joint damping over stiffness (relaxation time of one joint), s; TPU is lossy."""
+    """Joint damping over stiffness (relaxation time of one joint), s, in [0.01, 10]; TPU is
+    lossy."""
     tpu_friction: float = 0.8
     """Sliding friction coefficient of TPU on typical objects (dimensionless)."""
     contact_patch_ratio: float = 1.0
@@ -161,7 +162,8 @@ class RobotParams:
 
     # --- simulation ---------------------------------------------------------------------
     timestep_s: float = 0.002
-    """Physics timestep, s."""
+    """Physics timestep, s, in (0, 0.005]; the control period (20 ms) must be a whole number
+    of timesteps."""
     gravity: bool = True
     """Whether gravity acts (off for the idealised quasi-static shape tests)."""
 
@@ -247,6 +249,17 @@ class RobotParams:
 
 
 _LABEL = "robot parameter "
+_MIN_DAMPING_TIME_S = 0.01
+_MAX_TIMESTEP_S = 0.005
+#: The smallest printable disk (0.5 mm rolling radius): 60 disks at k = 0.87 gave masses below
+#: MuJoCo's mjMINVAL.
+_MIN_DISK_RADIUS_M = 5e-4
+
+
+def _max_disks(p: RobotParams) -> int:
+    if p.k >= 1.0:
+        return 200
+    return 1 + int(math.floor(math.log(_MIN_DISK_RADIUS_M / p.rolling_radius_m) / math.log(p.k)))
 
 
 def _fail(name: str, value: Any, allowed: str) -> None:
@@ -302,7 +315,9 @@ def _validate(p: RobotParams) -> None:
         )
     _check_choice(p, "rolling_axes", ("two", "one"))
     _check_real(p, "notch_angle_rad", 0.0, math.pi / 2, unit="rad")
-    _check_real(p, "contraction_ratio", 0.0, 0.5, lo_open=False, hi_open=True)
+    # 0 would give each slide an empty range (a compiler error): no contraction is
+    # contraction_joints=False.
+    _check_real(p, "contraction_ratio", 0.0, 0.5, hi_open=True)
     _check_choice(p, "stiffness_law", ("material", "uniform"))
     _check_real(p, "youngs_modulus_pa", 0.0, 1e12, unit="Pa")
     _check_real(p, "poisson_ratio", -1.0, 0.5, hi_open=True)
@@ -310,7 +325,8 @@ def _validate(p: RobotParams) -> None:
     _check_real(p, "solid_fraction", 0.0, 1.0)
     _check_real(p, "bridge_thickness_ratio", 0.0, 1.0)
     _check_real(p, "bridge_length_ratio", 0.0, 2.0)
-    _check_real(p, "damping_time_s", 0.0, 10.0, lo_open=False, unit="s")
+    # Undamped TPU joints (0 s) diverged at the first reset; 0.01 s simulated stably.
+    _check_real(p, "damping_time_s", _MIN_DAMPING_TIME_S, 10.0, lo_open=False, unit="s")
     _check_real(p, "tpu_friction", 0.0, 10.0)
     _check_real(p, "contact_patch_ratio", 0.0, 2.0, lo_open=False)
     _check_real(p, "bend_tendon_azimuth_rad", -2 * math.pi, 2 * math.pi, lo_open=False, unit="rad")
@@ -333,7 +349,30 @@ def _validate(p: RobotParams) -> None:
     _check_real(p, "tendon_stiffness_n_m", 0.0, 1e9, unit="N/m")
     _check_real(p, "tendon_damping_n_s_m", 0.0, 1e7, lo_open=False, unit="N.s/m")
     _check_real(p, "tendon_armature_kg", 0.0, 1e3, lo_open=False, unit="kg")
-    _check_real(p, "timestep_s", 0.0, 0.02, unit="s")
+    # 4 and 5 ms ran 300 steps of random commands without divergence on every preset; 10 ms
+    # diverged at the first reset.
+    _check_real(p, "timestep_s", 0.0, _MAX_TIMESTEP_S, unit="s")
+    # Closing the notches must pull the bending tendon in (a positive servo travel): with the
+    # tendon holes far outside a short joint's rolling circle it would not.
+    from secr_env.model.analytic import tendon_length_change
+
+    pull = -tendon_length_change(p.rolling_radii_m(), p.tendon_offsets_m(), p.notch_angle_rad)
+    if not pull > 0.0:
+        _fail(
+            "tendon_offset_m",
+            p.tendon_offset_m,
+            f"a value for which closing the notches shortens the bending tendon (here it "
+            f"changes by {-pull:+.3g} m with rolling_radius_m={p.rolling_radius_m:g} m)",
+        )
+    tip_r = p.rolling_radius_m * p.k ** (p.n_disks - 1)
+    if tip_r < _MIN_DISK_RADIUS_M:
+        _fail(
+            "n_disks",
+            p.n_disks,
+            f"at most {_max_disks(p)} for rolling_radius_m={p.rolling_radius_m:g} m and "
+            f"k={p.k:g}: the tip disk's rolling radius ({tip_r:.2e} m) must be at least "
+            f"{_MIN_DISK_RADIUS_M:g} m (smaller disks have masses MuJoCo cannot simulate)",
+        )
     for flag in ("gravity", "contraction_joints"):
         if not isinstance(getattr(p, flag), bool):
             _fail(flag, getattr(p, flag), "True or False")
