@@ -351,3 +351,92 @@ def test_hyperparameter_file_keyed_by_another_id(tmp_path: Path):
     assert load_hyperparams("ppo", "SECRPlanar-Grasp-v0") == load_hyperparams(
         "ppo", "SECR-Grasp-v0"
     )
+
+
+def test_a_second_run_into_the_same_directory_needs_resume_or_overwrite(tmp_path: Path):
+    first = train(_config(tmp_path, timesteps=128, save_freq=64))
+    assert (first.run_dir / "ppo_64_steps.zip").is_file()
+    with pytest.raises(ValueError, match="already holds a run"):
+        train(_config(tmp_path, timesteps=128, save_freq=64))
+    again = train(_config(tmp_path, timesteps=64, overwrite=True))
+    assert again.run_dir == first.run_dir
+    assert not (first.run_dir / "ppo_64_steps.zip").exists()  # the old run's products are gone
+    assert load_model(again.model_path).num_timesteps == 64
+
+
+def test_run_lock_refuses_a_live_owner_and_takes_over_a_dead_one(tmp_path: Path):
+    cfg = _config(tmp_path, timesteps=64)
+    from secr_env.training.run import run_dir_for
+
+    run = run_dir_for(cfg)
+    run.mkdir(parents=True)
+    (run / ".lock").write_text(str(os.getpid()))  # alive: this very process
+    with pytest.raises(ValueError, match="in use by another training"):
+        train(cfg)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()  # fmt: skip
+    (run / ".lock").write_text(dead)
+    train(cfg)
+    assert not (run / ".lock").exists()
+
+
+def test_training_leaves_no_temporary_directories(tmp_path: Path):
+    import tempfile
+
+    before = set(Path(tempfile.gettempdir()).glob("SB3-*"))
+    result = train(_config(tmp_path, timesteps=64))
+    assert set(Path(tempfile.gettempdir()).glob("SB3-*")) == before
+    assert not list(result.run_dir.glob(".*"))  # no lock, no .partial files
+
+
+def test_interrupted_before_training_exit_status_names_the_signal():
+    from secr_env.training.run import _SignalState, exit_code
+
+    _SignalState.received = signal.SIGTERM
+    try:
+        assert exit_code(None) == 143
+        _SignalState.received = signal.SIGINT
+        assert exit_code(None) == 130
+    finally:
+        _SignalState.received = None
+
+
+@pytest.mark.slow
+def test_sigkill_at_random_moments_then_resume_loses_nothing(tmp_path: Path):
+    """Killed with SIGKILL five times at random moments, each time resumed from its newest
+    checkpoint: every file in the run directory loads and the evaluation history is intact."""
+    rng = np.random.default_rng(7)
+    run = tmp_path / "logs" / f"{ENV}_ppo_s0"
+    base = ("--timesteps", "100000", "--seed", "0", "--n-envs", "1", "--save-freq", "64")
+    base += ("--eval-freq", "64")
+    base += ("--eval-episodes", "1")
+    for attempt in range(5):
+        extra: tuple[str, ...] = ()
+        ckpts = sorted(run.glob("ppo_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1]))
+        if ckpts:
+            extra = ("--resume", str(ckpts[-1]))
+        elif run.exists():
+            extra = ("--overwrite",)
+        done = {p.name for p in ckpts}
+        proc = subprocess.Popen(_train_cmd(tmp_path, *base, *extra), env=_env())
+        # Once this attempt has written a checkpoint it is training; kill it at a random moment
+        # of the next 0-2 s (checkpoints and evaluations come every few tenths of a second, so
+        # the kill may land in the middle of writing either).
+        deadline = time.monotonic() + 180.0
+        while not {p.name for p in run.glob("ppo_*_steps.zip")} - done:
+            assert proc.poll() is None and time.monotonic() < deadline, "training did not start"
+            time.sleep(0.05)
+        time.sleep(float(rng.uniform(0.0, 2.0)))
+        proc.kill()
+        proc.wait()
+        for p in run.glob("*.zip"):
+            assert load_model(p).num_timesteps > 0, p
+        for p in run.glob("*.npz"):
+            with np.load(p, allow_pickle=False) as z:
+                assert z.files, p
+        if (run / "config.json").exists():
+            json.loads((run / "config.json").read_text())
+        if (run / "evaluations.npz").exists():
+            steps = np.load(run / "evaluations.npz")["timesteps"]
+            assert np.all(np.diff(steps) > 0), (attempt, steps)  # one entry per evaluation
+    assert len(list(run.glob("ppo_*_steps.zip"))) >= 5  # every attempt made progress

@@ -65,6 +65,12 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--normalize", action="store_true", default=None, help="VecNormalize (default: YAML)"
     )
+    p.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="start again in a run directory that already holds a run (removes its models, "
+        "statistics and evaluations); without it such a directory needs --resume",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--torch-threads", type=int, default=1, help="1 (default) for determinism")
     p.add_argument(
@@ -120,13 +126,14 @@ def _cmd_train(args: argparse.Namespace) -> int:
         pretrain_episodes=args.pretrain_scripted,
         tensorboard=args.tensorboard,
         vec_backend=args.vec_backend,
+        overwrite=args.overwrite,
     )
     previous = install_signal_handlers()
     try:
         result = train(cfg)
     except KeyboardInterrupt:
         print("interrupted before training started; nothing saved", file=sys.stderr)
-        return 130
+        return exit_code(None)
     finally:
         restore_signal_handlers(previous)
     state = "interrupted" if result.interrupted else "finished"

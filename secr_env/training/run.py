@@ -6,6 +6,8 @@ import dataclasses
 import importlib.metadata
 import importlib.util
 import json
+import os
+import shutil
 import signal
 import sys
 import warnings
@@ -50,6 +52,8 @@ class TrainConfig:
     # Grasp ids: scripted episodes for a warm start (behaviour cloning + value targets); 0: none
     pretrain_episodes: int = 0
     tensorboard: bool = False  # TensorBoard logs in <run dir>/tensorboard (extra "train")
+    #: Start again in a run directory that already holds a run (its products are removed).
+    overwrite: bool = False
 
     def check(self) -> None:
         """ValueError for a bad value: a count out of range, an unknown algorithm or vec
@@ -60,6 +64,9 @@ class TrainConfig:
             if getattr(self, name) is not None:
                 check_int(name, getattr(self, name), lo)
         check_int("seed", self.seed, 0)
+        for flag in ("overwrite", "tensorboard", "progress"):
+            if not isinstance(getattr(self, flag), bool):
+                raise ValueError(f"invalid {flag}={getattr(self, flag)!r}: allowed True or False")
         for name in ("save_freq", "eval_freq", "verbose", "pretrain_episodes"):
             check_int(name, getattr(self, name), 0)
         check_int("eval_episodes", self.eval_episodes, 1)
@@ -134,6 +141,90 @@ def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
         save_vecnormalize_atomic(vn, run_dir / "pretrained_vecnormalize.npz")
 
 
+#: What a training writes into its run directory (``--overwrite`` removes these first).
+_PRODUCTS = ("*.zip", "*.npz", "*.pkl", "config.json", "pretrain.json")
+_LOCK = ".lock"
+
+
+def _has_products(run_dir: Path) -> bool:
+    return run_dir.is_dir() and any(any(run_dir.glob(g)) for g in _PRODUCTS)
+
+
+def _check_run_dir(run_dir: Path, cfg: TrainConfig) -> None:
+    """ValueError, before anything is built, if the run directory cannot be used."""
+    if run_dir.exists() and not run_dir.is_dir():
+        raise ValueError(f"invalid log_dir: the run directory {run_dir} exists and is a file")
+    parent = run_dir
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"invalid log_dir={cfg.log_dir!r}: {parent} is not a writable directory")
+    if cfg.resume is None and not cfg.overwrite and _has_products(run_dir):
+        raise ValueError(
+            f"run directory {run_dir} already holds a run: pass resume (--resume CHECKPOINT) "
+            "to continue it, overwrite (--overwrite) to start it again, or another "
+            "log_dir or seed"
+        )
+
+
+def _remove_products(run_dir: Path) -> None:
+    for pattern in _PRODUCTS:
+        for path in run_dir.glob(pattern):
+            path.unlink()
+    tb = run_dir / "tensorboard"
+    if tb.is_dir():
+        shutil.rmtree(tb)
+
+
+def _remove_partials(run_dir: Path) -> None:
+    # Left by a process killed (SIGKILL) in the middle of an atomic write.
+    for path in run_dir.glob(".*.partial*"):
+        path.unlink(missing_ok=True)
+
+
+class _RunLock:
+    """``<run dir>/.lock`` holding this process's id: a second training into the same run
+    directory fails with a clear error while the first runs (a lock whose process is gone is
+    taken over)."""
+
+    def __init__(self, run_dir: Path) -> None:
+        self.path = run_dir / _LOCK
+
+    def __enter__(self) -> _RunLock:
+        for _ in range(2):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                try:
+                    pid = int(self.path.read_text().strip() or 0)
+                except (OSError, ValueError):
+                    pid = 0
+                if pid > 0 and _alive(pid):
+                    raise ValueError(
+                        f"run directory {self.path.parent} is in use by another training "
+                        f"(process {pid}); wait for it or choose another log_dir or seed"
+                    ) from None
+                self.path.unlink(missing_ok=True)  # stale: its process is gone
+                continue
+            with os.fdopen(fd, "w") as f:
+                f.write(str(os.getpid()))
+            return self
+        raise ValueError(f"could not take the lock {self.path}")
+
+    def __exit__(self, *exc: object) -> None:
+        self.path.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def run_dir_for(cfg: TrainConfig) -> Path:
     env = cfg.env.split(":", 1)[-1]
     return Path(cfg.log_dir) / f"{env}_{cfg.algo}_s{cfg.seed}"
@@ -200,21 +291,13 @@ def train(cfg: TrainConfig) -> TrainResult:
     returns with ``interrupted=True``.
     """
     cfg.check()
-    import numpy as np
     import torch
     from stable_baselines3.common.utils import set_random_seed
-    from stable_baselines3.common.vec_env import VecNormalize
 
-    from secr_env.training.callbacks import AtomicCheckpointCallback, SuccessEvalCallback
     from secr_env.training.checkpoints import (
-        algo_class,
         infer_algo,
-        load_model,
         load_vecnormalize_stats,
-        save_model_atomic,
-        save_vecnormalize_atomic,
     )
-    from secr_env.training.envs import make_vec_env
 
     if cfg.vecnormalize is not None and cfg.resume is None:
         raise ValueError("vecnormalize is for resuming: give resume too")
@@ -234,10 +317,40 @@ def train(cfg: TrainConfig) -> TrainResult:
     norm_kwargs = normalize if isinstance(normalize, dict) else {}
     normalize = bool(normalize)
 
+    run_dir = run_dir_for(cfg)
+    _check_run_dir(run_dir, cfg)
     torch.set_num_threads(int(cfg.torch_threads))
     set_random_seed(cfg.seed)
-    run_dir = run_dir_for(cfg)
     run_dir.mkdir(parents=True, exist_ok=True)
+    with _RunLock(run_dir):
+        if cfg.overwrite and cfg.resume is None:
+            _remove_products(run_dir)
+        _remove_partials(run_dir)
+        return _train_in(cfg, run_dir, hp, timesteps, n_envs, normalize, norm_kwargs)
+
+
+def _train_in(
+    cfg: TrainConfig,
+    run_dir: Path,
+    hp: dict[str, Any],
+    timesteps: int,
+    n_envs: int,
+    normalize: bool,
+    norm_kwargs: dict[str, Any],
+) -> TrainResult:
+    import numpy as np
+    import torch
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from secr_env.training.callbacks import AtomicCheckpointCallback, SuccessEvalCallback
+    from secr_env.training.checkpoints import (
+        algo_class,
+        load_model,
+        load_vecnormalize_stats,
+        save_model_atomic,
+        save_vecnormalize_atomic,
+    )
+    from secr_env.training.envs import make_vec_env
 
     venv = eval_env = model = None
     interrupted = completed = False
@@ -317,6 +430,12 @@ def train(cfg: TrainConfig) -> TrainResult:
         write_text_atomic(
             run_dir / "config.json", json.dumps(config, indent=2, sort_keys=True, default=str)
         )
+        if not cfg.tensorboard:
+            # SB3's default logger makes an empty SB3-<date> directory in /tmp per run.
+            from stable_baselines3.common.logger import HumanOutputFormat, Logger
+
+            formats = [HumanOutputFormat(sys.stdout)] if cfg.verbose else []
+            model.set_logger(Logger(folder=None, output_formats=formats))
         model.learn(
             total_timesteps=timesteps,
             callback=callbacks,
@@ -351,7 +470,10 @@ def train(cfg: TrainConfig) -> TrainResult:
     )
 
 
-def exit_code(result: TrainResult) -> int:
-    if not result.interrupted:
+def exit_code(result: TrainResult | None) -> int:
+    """The process exit status: 0 when training finished, else that of the signal which
+    interrupted it (``result`` None: interrupted before training started)."""
+    if result is not None and not result.interrupted:
         return 0
-    return EXIT_SIGTERM if result.signal == signal.SIGTERM else EXIT_SIGINT
+    received = _SignalState.received if result is None else result.signal
+    return EXIT_SIGTERM if received == signal.SIGTERM else EXIT_SIGINT
