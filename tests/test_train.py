@@ -318,12 +318,17 @@ def test_train_py_reports_user_errors_in_one_line(tmp_path: Path):
             ["--resume", "missing.zip"],
             "secr-env: error: no checkpoint at missing.zip",
         ),
+        (["--hyperparams", "bad.yml"], "secr-env: error: bad.yml: not valid YAML"),
+        (["--hyperparams", "unknown.yml"], "secr-env: error: unknown.yml: unknown key(s) ['nope']"),
+        (["--vecnormalize", "x.npz"], "secr-env: error: vecnormalize is for resuming"),
     ],
 )
 def test_train_command_reports_user_errors_in_one_line(tmp_path, monkeypatch, capsys, argv, line):
     from secr_env.cli import main
 
     monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad.yml").write_text("default: [unclosed\n")
+    (tmp_path / "unknown.yml").write_text("default:\n  nope: 3\n")
     with pytest.raises(SystemExit) as exc:
         main(["train", "--env", ENV, "--log-dir", "logs", "--no-progress", *argv])
     assert exc.value.code == 2
@@ -440,3 +445,24 @@ def test_sigkill_at_random_moments_then_resume_loses_nothing(tmp_path: Path):
             steps = np.load(run / "evaluations.npz")["timesteps"]
             assert np.all(np.diff(steps) > 0), (attempt, steps)  # one entry per evaluation
     assert len(list(run.glob("ppo_*_steps.zip"))) >= 5  # every attempt made progress
+
+
+@pytest.mark.parametrize(
+    ("argv", "line"),
+    [
+        (["nope.zip", "out.npz"], "secr-env: error: invalid model='nope.zip': no such checkpoint"),
+        (["m.zip", "out.npz", "--test-seed", "-1"], "secr-env: error: invalid test_seed=-1"),
+        (["m.zip", "."], "secr-env: error: invalid output='.': it is a directory"),
+    ],
+)
+def test_export_checks_its_arguments_before_writing(tmp_path, monkeypatch, capsys, argv, line):
+    from secr_env.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "m.zip").write_bytes(b"")  # exists; never read, the checks come first
+    with pytest.raises(SystemExit) as exc:
+        main(["export", *argv])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and err.startswith(line), err
+    assert not (tmp_path / "out.npz").exists()

@@ -10,6 +10,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from secr_env._io import check_output_path
 from secr_env.cli import PROG, ArgumentParser, SubParsers, run_command
 from secr_env.training.checkpoints import TRUST_NOTE
 from secr_env.training.envs import VEC_BACKENDS
@@ -209,6 +210,14 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
     if args.test_episodes < 0:
         raise ValueError(f"invalid test_episodes={args.test_episodes}: allowed an integer >= 0")
+    if args.test_seed < 0:
+        raise ValueError(f"invalid test_seed={args.test_seed}: allowed an integer >= 0")
+    model = Path(args.model)
+    if model.suffix != ".zip":
+        raise ValueError(f"invalid model={args.model!r}: allowed a .zip checkpoint of training")
+    if not model.is_file():
+        raise ValueError(f"invalid model={args.model!r}: no such checkpoint")
+    check_output_path(args.output, "output")
     cfg = run_config(args.model).get("args", {})
     env_id = args.env or cfg.get("env")
     env_kwargs = args.env_kwargs if args.env_kwargs is not None else cfg.get("env_kwargs") or {}

@@ -19,7 +19,11 @@ def _load_yaml(text: str, source: str) -> dict[str, Any]:
         import yaml
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise ImportError("training needs PyYAML: pip install 'secr-env[train]'") from exc
-    data = yaml.safe_load(text) or {}
+    try:
+        data = yaml.safe_load(text) or {}
+    except yaml.YAMLError as exc:
+        first = " ".join(str(exc).split())
+        raise ValueError(f"{source}: not valid YAML: {first}") from None
     if not isinstance(data, dict):
         raise ValueError(f"{source}: hyper-parameter file must be a mapping, got {type(data)}")
     return data
@@ -127,3 +131,19 @@ def algo_kwargs(algo: str, params: dict[str, Any], n_actions: int) -> dict[str, 
         std = float(params.get("noise_std", 0.1))
         kwargs["action_noise"] = NormalActionNoise(np.zeros(n_actions), std * np.ones(n_actions))
     return kwargs
+
+
+def check_algo_keys(algo: str, params: dict[str, Any], source: str = "hyper-parameters") -> None:
+    """ValueError for a key that is neither a trainer key (:data:`TRAINER_KEYS`) nor a
+    keyword argument of the algorithm's constructor (checked before any env is built)."""
+    import inspect
+
+    from secr_env.training.checkpoints import algo_class
+
+    accepted = set(inspect.signature(algo_class(algo).__init__).parameters) - {"self", "env"}
+    unknown = sorted(set(params) - accepted - set(TRAINER_KEYS))
+    if unknown:
+        raise ValueError(
+            f"{source}: unknown key(s) {unknown} for {algo}: allowed the trainer's "
+            f"{list(TRAINER_KEYS)} and {algo_class(algo).__name__}'s keyword arguments"
+        )

@@ -17,7 +17,7 @@ from typing import Any
 from secr_env._checks import check_choice, check_int
 from secr_env._io import write_text_atomic
 from secr_env.training.envs import VEC_BACKENDS
-from secr_env.training.hyperparams import ALGOS, algo_kwargs, load_hyperparams
+from secr_env.training.hyperparams import ALGOS, algo_kwargs, check_algo_keys, load_hyperparams
 
 #: Exit codes: 0 finished; 130 interrupted by SIGINT (or KeyboardInterrupt); 143 by SIGTERM.
 EXIT_SIGINT = 128 + signal.SIGINT
@@ -311,6 +311,7 @@ def train(cfg: TrainConfig) -> TrainResult:
             "tensorboard=True needs the tensorboard package: pip install -e '.[train]'"
         )
     hp = load_hyperparams(cfg.algo, cfg.env, cfg.hyperparams)
+    check_algo_keys(cfg.algo, hp, cfg.hyperparams or f"{cfg.algo}.yml")
     timesteps = int(cfg.timesteps if cfg.timesteps is not None else hp.get("n_timesteps", 1e6))
     n_envs = int(cfg.n_envs if cfg.n_envs is not None else hp.get("n_envs", 1))
     normalize = cfg.normalize if cfg.normalize is not None else hp.get("normalize", False)
