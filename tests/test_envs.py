@@ -380,3 +380,35 @@ def test_env_id_table():
 def test_bad_env_arguments_raise_at_construction(env_id, kwargs, match):
     with pytest.raises(ValueError, match=match):
         gym.make(env_id, **kwargs)
+
+
+@pytest.mark.parametrize("env_id", ["SECR-Bend-v0", "SECRPlanar-Grasp-v0"])
+def test_dt_and_frame_skip_follow_gymnasiums_mujoco_envs(env_id):
+    u = gym.make(env_id).unwrapped
+    assert u.frame_skip * u.model.opt.timestep == pytest.approx(u.dt)
+    assert u.dt == pytest.approx(0.02)  # 50 Hz control for the full and the fast model
+    assert u.metadata["render_fps"] == round(1.0 / u.dt)
+
+
+def test_standard_wrappers_work(tmp_path):
+    from gymnasium.wrappers import (
+        FlattenObservation,
+        NormalizeObservation,
+        RecordEpisodeStatistics,
+        RecordVideo,
+        TimeLimit,
+    )
+
+    env = gym.make("SECR-Bend-v0", render_mode="rgb_array", width=64, height=64)
+    env = TimeLimit(env, max_episode_steps=5)
+    env = RecordEpisodeStatistics(env)
+    env = NormalizeObservation(FlattenObservation(env))
+    env = RecordVideo(env, str(tmp_path / "video"), episode_trigger=lambda i: True)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == env.observation_space.shape
+    for _ in range(5):
+        obs, _, term, trunc, info = env.step(env.action_space.sample())
+    assert trunc and not term
+    assert info["episode"]["l"] == 5 and np.isfinite(info["episode"]["r"])
+    env.close()
+    assert list((tmp_path / "video").glob("*.mp4"))

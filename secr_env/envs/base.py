@@ -124,6 +124,16 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             dtype=np.float32,
         )
 
+    @property
+    def dt(self) -> float:
+        """Control period, s: one :meth:`step` (Gymnasium's MuJoCo envs' ``dt``)."""
+        return self.sim.control_dt
+
+    @property
+    def frame_skip(self) -> int:
+        """Physics steps per :meth:`step`."""
+        return self.sim.frame_skip
+
     def _make_task(self) -> Task:
         """The environment's task for one world (subclasses)."""
         raise NotImplementedError
