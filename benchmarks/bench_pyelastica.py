@@ -346,6 +346,11 @@ def run(
         "max_node_speed_end_m_s": chosen["max_node_speed_m_s"],
     }
     out["theirs"] = theirs
+    # The fast model on the same job, timed in the same run: its ratio to PyElastica too.
+    fast = job.run_ours(tension_n, repeats=repeats, sim_s=sim_s, variant="secr_planar")
+    out["ours_fast"] = fast.to_dict()
+    out["speedup_fast_wall"] = theirs["best_wall_s"] / fast.best_wall_s
+    out["speedup_fast_cpu"] = theirs["best_cpu_s"] / fast.best_cpu_s if fast.best_cpu_s else None
     out["status"] = "ok" if theirs["status"] == "ok" else theirs["status"]
     out["speedup_wall"] = theirs["best_wall_s"] / ours.best_wall_s
     out["speedup_cpu"] = theirs["best_cpu_s"] / ours.best_cpu_s if ours.best_cpu_s else None
@@ -385,6 +390,13 @@ def table(res: dict[str, Any]) -> str:
             f"{1e3 * (res.get('tip_path_rms_m') or float('nan')):.1f} mm; numba warm-up "
             f"{res['jit_warmup_s']:.1f} s ({res.get('jit_warmup_cpu_s', float('nan')):.1f} s CPU), "
             "excluded."
+        )
+    if theirs is not None and res.get("speedup_fast_wall") is not None:
+        cpu = res.get("speedup_fast_cpu")
+        lines.append(
+            f"Fast model (`secr_planar`) / PyElastica: {res['speedup_fast_wall']:.0f}x (wall)"
+            + ("" if cpu is None else f", {cpu:.0f}x (CPU time)")
+            + "."
         )
     sweep = res.get("dt_sweep", [])
     if sweep:

@@ -109,21 +109,24 @@ def _tip_samples(n_steps: int, dt: float) -> set[int]:
 
 
 def run_ours(
-    tension_n: float = DEFAULT_TENSION_N, repeats: int = 3, sim_s: float = SIM_S
+    tension_n: float = DEFAULT_TENSION_N,
+    repeats: int = 3,
+    sim_s: float = SIM_S,
+    variant: str = "secr",
 ) -> JobResult:
     """Our rigid-link model on the job: best of ``repeats`` timed runs from the home state.
 
-    ``sim_s`` (s) shortens the job for smoke runs (the ramp stays 2.5 s long).
+    ``sim_s`` (s) shortens the job for smoke runs (the ramp stays 2.5 s long). ``variant``:
+    the preset (``"secr_planar"``: the fast model, which bends in the job's plane too).
     """
-    p = job_params()
+    p = job_params(variant)
     model = force_controlled_model(p)
     data = mujoco.MjData(model)
     dt = float(model.opt.timestep)
     n_steps = round(sim_s / dt)
     ctrl = tension_at(np.arange(n_steps) * dt, tension_n)
-    res = JobResult(
-        model="ours (rigid-link MuJoCo surrogate)", dt_s=dt, steps=n_steps, sim_s=n_steps * dt
-    )
+    label = "ours (rigid-link MuJoCo surrogate)" if variant == "secr" else f"ours ({variant})"
+    res = JobResult(model=label, dt_s=dt, steps=n_steps, sim_s=n_steps * dt)
     res.n_dof = int(model.nv)
     idx = RobotIndex.from_model(model, p)
     bend = [idx.actuator[0], idx.actuator_pole2[0]]

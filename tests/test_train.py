@@ -466,3 +466,11 @@ def test_export_checks_its_arguments_before_writing(tmp_path, monkeypatch, capsy
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and err.startswith(line), err
     assert not (tmp_path / "out.npz").exists()
+
+
+def test_run_directory_names_stay_inside_the_log_dir(tmp_path: Path):
+    from secr_env.training.run import run_dir_for
+
+    for env in ("secr_env:SECR-Bend-v0", "../../X-v0", "ns/Name-v0"):
+        d = run_dir_for(TrainConfig(env=env, log_dir=str(tmp_path)))
+        assert d.parent == tmp_path and d.name not in (".", ".."), d  # one component

@@ -284,3 +284,17 @@ def test_policy_files_with_object_arrays_are_refused_unread(tmp_path):
     with pytest.raises(ValueError):
         MlpActor.load(tmp_path / "evil.npz")
     assert not marker.exists()
+
+
+def test_statistics_from_another_moment_than_the_model_are_refused(tmp_path):
+    from secr_env.training.checkpoints import load_vecnormalize_stats, save_vecnormalize_atomic
+
+    model, venv = _tiny_model(tmp_path)  # saved at 0 steps
+    save_vecnormalize_atomic(venv, tmp_path / "vecnormalize.npz", int(model.num_timesteps))
+    assert load_vecnormalize_stats(tmp_path / "m.zip").num_timesteps == 0
+    save_vecnormalize_atomic(venv, tmp_path / "vecnormalize.npz", 128)  # a later save
+    with pytest.raises(ValueError, match="not a pair"):
+        load_vecnormalize_stats(tmp_path / "m.zip")
+    # Named explicitly, the user's choice wins.
+    explicit = load_vecnormalize_stats(tmp_path / "m.zip", tmp_path / "vecnormalize.npz")
+    assert explicit.num_timesteps == 128

@@ -53,7 +53,7 @@ class AtomicCheckpointCallback(_EveryNSteps):
         venv = self.model.get_vec_normalize_env()
         if venv is not None:
             save_vecnormalize_atomic(
-                venv, self.save_path / f"{self.name_prefix}_vecnormalize_{n}_steps.npz"
+                venv, self.save_path / f"{self.name_prefix}_vecnormalize_{n}_steps.npz", n
             )
         return True
 
@@ -159,5 +159,7 @@ class SuccessEvalCallback(_EveryNSteps):
             save_model_atomic(self.model, self.log_path / "best_model.zip")
             venv = self.model.get_vec_normalize_env()
             if venv is not None:
-                save_vecnormalize_atomic(venv, self.log_path / "best_vecnormalize.npz")
+                save_vecnormalize_atomic(
+                    venv, self.log_path / "best_vecnormalize.npz", self.num_timesteps
+                )
         return True

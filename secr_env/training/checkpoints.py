@@ -75,9 +75,12 @@ class NormalizationStats:
     epsilon: float
     norm_obs: bool
     norm_reward: bool
+    num_timesteps: int = -1
+    """The model's step count when these were saved (-1: unknown), so that a model and
+    statistics from different moments (a crash between the two writes) are caught."""
 
     @classmethod
-    def from_vecnormalize(cls, vn: Any) -> NormalizationStats:
+    def from_vecnormalize(cls, vn: Any, num_timesteps: int = -1) -> NormalizationStats:
         if isinstance(vn.obs_rms, dict):
             raise ValueError("dict observation spaces are not supported")
         return cls(
@@ -93,6 +96,7 @@ class NormalizationStats:
             epsilon=float(vn.epsilon),
             norm_obs=bool(vn.norm_obs),
             norm_reward=bool(vn.norm_reward),
+            num_timesteps=int(num_timesteps),
         )
 
     @property
@@ -114,8 +118,9 @@ class NormalizationStats:
         path = Path(path)
         if path.suffix != ".npz":
             raise ValueError(f"invalid path={str(path)!r}: allowed a path ending in .npz")
+        fields = (*_STATS_FIELDS, "num_timesteps")
         with atomic_path(path) as tmp, open(tmp, "wb") as f:
-            np.savez(f, **{k: np.asarray(getattr(self, k)) for k in _STATS_FIELDS})
+            np.savez(f, **{k: np.asarray(getattr(self, k)) for k in fields})
         return path
 
     @classmethod
@@ -128,6 +133,7 @@ class NormalizationStats:
         try:
             with np.load(path, allow_pickle=False) as z:
                 values = {k: np.asarray(z[k]) for k in _STATS_FIELDS}
+                steps = int(z["num_timesteps"]) if "num_timesteps" in z.files else -1
         except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
             raise ValueError(
                 f"{path} is not a valid normalisation statistics file: {type(exc).__name__}: {exc}"
@@ -146,6 +152,7 @@ class NormalizationStats:
         return cls(
             obs_mean=values["obs_mean"].astype(np.float64),
             obs_var=values["obs_var"].astype(np.float64),
+            num_timesteps=steps,
             **scalars,
         )
 
@@ -175,9 +182,12 @@ class NormalizationStats:
         return vn
 
 
-def save_vecnormalize_atomic(venv: Any, path: str | os.PathLike[str]) -> Path:
-    """``venv``'s statistics as :class:`NormalizationStats` at ``path`` (``.npz``)."""
-    return NormalizationStats.from_vecnormalize(venv).save(path)
+def save_vecnormalize_atomic(
+    venv: Any, path: str | os.PathLike[str], num_timesteps: int = -1
+) -> Path:
+    """``venv``'s statistics as :class:`NormalizationStats` at ``path`` (``.npz``), stamped
+    with the model's step count."""
+    return NormalizationStats.from_vecnormalize(venv, num_timesteps).save(path)
 
 
 def vecnormalize_path_for(model_path: str | os.PathLike[str]) -> Path | None:
@@ -211,7 +221,17 @@ def load_vecnormalize_stats(
     """
     if path is None:
         found = vecnormalize_path_for(model_path)
-        return None if found is None else NormalizationStats.load(found)
+        if found is None:
+            return None
+        stats = NormalizationStats.load(found)
+        steps = _read_data(model_path).get("num_timesteps")
+        if stats.num_timesteps >= 0 and steps is not None and int(steps) != stats.num_timesteps:
+            raise ValueError(
+                f"{found} was saved at {stats.num_timesteps} steps but {model_path} at {steps}: "
+                "they are not a pair (a crash between the two writes?); name the statistics to "
+                "use with --vecnormalize"
+            )
+        return stats
     p = Path(path)
     if p.suffix != ".pkl":
         return NormalizationStats.load(p)

@@ -7,6 +7,7 @@ import importlib.metadata
 import importlib.util
 import json
 import os
+import re
 import shutil
 import signal
 import sys
@@ -138,7 +139,9 @@ def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
     vn = model.get_vec_normalize_env()
     if vn is not None:
         # Its own name: the run's vecnormalize.npz is rewritten at the end of training.
-        save_vecnormalize_atomic(vn, run_dir / "pretrained_vecnormalize.npz")
+        save_vecnormalize_atomic(
+            vn, run_dir / "pretrained_vecnormalize.npz", int(model.num_timesteps)
+        )
 
 
 #: What a training writes into its run directory (``--overwrite`` removes these first).
@@ -226,8 +229,12 @@ def _alive(pid: int) -> bool:
 
 
 def run_dir_for(cfg: TrainConfig) -> Path:
+    """``<log_dir>/<env>_<algo>_s<seed>``; the env id's module prefix is dropped and any
+    character outside letters, digits, ``-``, ``_`` and ``.`` becomes ``_`` (a namespace
+    ``/`` or ``..`` cannot leave ``log_dir``)."""
     env = cfg.env.split(":", 1)[-1]
-    return Path(cfg.log_dir) / f"{env}_{cfg.algo}_s{cfg.seed}"
+    safe = re.sub(r"[^A-Za-z0-9_.-]", "_", env).lstrip(".") or "env"
+    return Path(cfg.log_dir) / f"{safe}_{cfg.algo}_s{cfg.seed}"
 
 
 def package_versions() -> dict[str, str | None]:
@@ -454,10 +461,15 @@ def _train_in(
         try:
             if model is not None and (interrupted or completed):
                 name = "interrupted_model.zip" if interrupted else "final_model.zip"
-                model_path = save_model_atomic(model, run_dir / name)
+                # Statistics first, stamped with the step count: a crash before the model is
+                # written leaves an old model whose count no longer matches (a clear error at
+                # load), never a new model silently paired with old statistics.
                 vn = model.get_vec_normalize_env()
                 if vn is not None:
-                    save_vecnormalize_atomic(vn, run_dir / "vecnormalize.npz")
+                    save_vecnormalize_atomic(
+                        vn, run_dir / "vecnormalize.npz", int(model.num_timesteps)
+                    )
+                model_path = save_model_atomic(model, run_dir / name)
             _close(venv)
             _close(eval_env)
         finally:
