@@ -298,3 +298,12 @@ def test_statistics_from_another_moment_than_the_model_are_refused(tmp_path):
     # Named explicitly, the user's choice wins.
     explicit = load_vecnormalize_stats(tmp_path / "m.zip", tmp_path / "vecnormalize.npz")
     assert explicit.num_timesteps == 128
+
+
+def test_policy_file_whose_metadata_is_not_an_object_is_a_clear_error(tmp_path):
+    a = _actor()
+    arrays = a.arrays()
+    arrays["metadata"] = np.array(json.dumps([1, 2, 3]))
+    np.savez(tmp_path / "list.npz", **arrays)
+    with pytest.raises(ValueError, match="not a valid secr-env policy file: invalid metadata"):
+        MlpActor.load(tmp_path / "list.npz")

@@ -78,6 +78,10 @@ class MlpActor:
                 raise ValueError(f"layer {i}: input size {w.shape[1]} != previous output size")
         if self.weights[-1].shape[0] != self.action_low.shape[0]:
             raise ValueError("last layer size differs from the action dimension")
+        if not isinstance(self.metadata, dict):
+            raise ValueError(
+                f"invalid metadata of type {type(self.metadata).__name__}: allowed a JSON object"
+            )
 
     @property
     def obs_dim(self) -> int:
