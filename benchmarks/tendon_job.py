@@ -93,11 +93,19 @@ def force_controlled_model(p: RobotParams) -> mujoco.MjModel:
     """Our robot in the scene with the bending servo replaced by a tension motor (ctrl in N)."""
     spec = build_scene_spec(p)
     act = spec.actuator(nm.ACTUATORS[0])
+    act.dyntype = mujoco.mjtDyn.mjDYN_NONE  # the tension acts at once, no servo lag
     act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
     act.gainprm[0] = 1.0
     act.biastype = mujoco.mjtBias.mjBIAS_NONE
     act.biasprm[:3] = [0.0, 0.0, 0.0]
     act.gear[0] = -1.0  # a positive tension shortens the tendon
+    # The servo's second pole shares the tendon (and its force clamp): silence it, or its
+    # negative-weight position loop cancels the tension (the job then did not bend at all).
+    pole2 = spec.actuator(nm.SERVO_POLE2_ACTUATORS[0])
+    pole2.dyntype = mujoco.mjtDyn.mjDYN_NONE
+    pole2.gainprm[0] = 0.0
+    # The tendon's stall clamp is in servo N.m; the motor's force is the tension in N.
+    spec.tendon(nm.TENDONS[0]).actfrcrange = [0.0, p.max_tendon_tension_n()]
     act.ctrlrange = [0.0, p.max_tendon_tension_n()]
     act.forcerange = [0.0, p.max_tendon_tension_n()]
     return spec.compile()

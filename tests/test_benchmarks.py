@@ -14,6 +14,7 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
@@ -44,6 +45,16 @@ def test_ours_on_the_tendon_job() -> None:
     assert _tip_ok(res.tip_pos_m)
     # Hanging tip down from the mount: the tip starts one robot length below it.
     assert res.tip_pos_m[2] == pytest.approx(0.46 - tendon_job.job_params().length_m(), abs=5e-3)
+
+
+@pytest.mark.parametrize("variant", ["secr", "secr_planar"])
+def test_the_tendon_job_curls_the_robot(variant: str) -> None:
+    """The whole 5 s job: the tension bends the arm (the job's first MuJoCo model did not bend
+    at all once the servo had a second pole: its position loop cancelled the tension). Both
+    models end within 1 mm of the tip measured before the two-pole servo (54.3, 0, 240.8 mm)."""
+    res = tendon_job.run_ours(repeats=0, variant=variant)
+    assert res.extra["curl_deg"] > 90.0
+    np.testing.assert_allclose(res.tip_pos_m, [0.0543, 0.0, 0.2408], atol=1e-3)
 
 
 def test_equivalent_rod_matches_the_joints() -> None:
