@@ -130,7 +130,7 @@ def _error_line(capsys, argv: list[str]) -> str:
         ),
         (
             ["export", "m.zip", "m.npz"],
-            "secr-env: error: no --env given and no config.json next to the model",
+            "secr-env: error: invalid model='m.zip': no such checkpoint",
         ),
     ],
 )

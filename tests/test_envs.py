@@ -320,8 +320,9 @@ def test_robot_observation_matches_robot_index_read_out(env):
         [
             s.rolling_angles(d).ravel(),
             s.rolling_rates(d).ravel(),
-            s.contraction(d),
-            s.contraction_rates(d),
+            # the fast model has no contraction joints and observes none
+            s.contraction(d) if s.slide_qpos.size else [],
+            s.contraction_rates(d) if s.slide_qpos.size else [],
             s.tendon_lengths(d),
             2.0 * u.sim.setpoint_rad / u.sim.servo_range_rad - 1.0,
             s.tendon_tensions(d),
