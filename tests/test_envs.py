@@ -283,17 +283,17 @@ def test_stable_baselines3_checker_passes(env_id):
         sb3_check_env(e, warn=True, skip_render_check=True)
 
 
-def test_sb3_subproc_vec_env_steps_every_id():
+@pytest.mark.parametrize("env_id", IDS)
+def test_sb3_subproc_vec_env_steps_every_id(env_id):
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
-    for env_id in IDS:
-        # "secr_env:" makes gymnasium import the package in the fresh worker processes.
-        venv = SubprocVecEnv([lambda i=env_id: gym.make(f"secr_env:{i}") for _ in range(2)])
-        venv.reset()
-        for _ in range(3):
-            obs, r, done, info = venv.step(np.stack([venv.action_space.sample()] * 2))
-        assert obs.shape[0] == 2 and np.all(np.isfinite(r))
-        venv.close()
+    # "secr_env:" makes gymnasium import the package in the fresh worker processes.
+    venv = SubprocVecEnv([lambda i=env_id: gym.make(f"secr_env:{i}") for _ in range(2)])
+    venv.reset()
+    for _ in range(3):
+        obs, r, done, info = venv.step(np.stack([venv.action_space.sample()] * 2))
+    assert obs.shape[0] == 2 and np.all(np.isfinite(r))
+    venv.close()
 
 
 def test_divergence_writes_no_mujoco_log_in_cwd(tmp_path, monkeypatch):
