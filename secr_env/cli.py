@@ -14,6 +14,7 @@ import json
 import sys
 import typing
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any, NoReturn, Protocol
 
 from secr_env.model.params import PRESETS, RobotParams
@@ -114,6 +115,18 @@ def _cmd_model(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_mjcf(args: argparse.Namespace) -> int:
+    from secr_env.model.standalone import write_standalone
+
+    if args.out is not None:
+        from secr_env._io import check_output_path
+
+        check_output_path(Path(args.out) / "probe.xml", "--out")
+    for path in write_standalone(args.out):
+        print(f"wrote {path}")
+    return 0
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     from secr_env.demo import run_demo
 
@@ -178,6 +191,15 @@ def build_parser() -> ArgumentParser:
     d.add_argument("--camera", default="side_view")
     d.add_argument("--no-progress", action="store_true", help="no progress bar")
     d.set_defaults(func=_cmd_demo)
+
+    j = sub.add_parser(
+        "mjcf",
+        help="write the presets' standalone MJCF (robot alone and in its scene)",
+        description="Regenerate the standalone MJCF of every preset (secr_env/mjcf/ by "
+        "default): plain files that MuJoCo loads without secr-env.",
+    )
+    j.add_argument("--out", default=None, metavar="DIR", help="default: the package's mjcf/")
+    j.set_defaults(func=_cmd_mjcf)
 
     from secr_env.analysis.validate import add_validate_parser
 
