@@ -127,6 +127,38 @@ def _cmd_mjcf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_view(args: argparse.Namespace) -> int:
+    from secr_env.envs.base import has_display
+    from secr_env.model import build_model, preset
+
+    params = preset(args.variant, **parse_overrides(args.set))  # checked first
+    if not has_display():
+        raise ValueError(
+            "secr-env view opens MuJoCo's interactive viewer and needs a display (DISPLAY is "
+            "not set); headless, write a video with 'secr-env demo ... --video F.mp4'"
+        )
+    import time
+
+    import mujoco
+    import mujoco.viewer
+
+    from secr_env.sim import RobotIndex
+
+    model = build_model(params)
+    data = mujoco.MjData(model)
+    idx = RobotIndex.from_model(model, params)
+    # MuJoCo's own viewer; its Control panel's sliders set the servos (ctrl of the first
+    # pole, rad). Each servo's second pole follows its first, as the environments write them.
+    with mujoco.viewer.launch_passive(model, data) as viewer:
+        while viewer.is_running():
+            start = time.perf_counter()
+            idx.write_servo_ctrl(data.ctrl, data.ctrl[idx.actuator].copy())
+            mujoco.mj_step(model, data)
+            viewer.sync()
+            time.sleep(max(0.0, model.opt.timestep - (time.perf_counter() - start)))
+    return 0
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
     from secr_env.demo import run_demo
 
@@ -191,6 +223,14 @@ def build_parser() -> ArgumentParser:
     d.add_argument("--camera", default="side_view")
     d.add_argument("--no-progress", action="store_true", help="no progress bar")
     d.set_defaults(func=_cmd_demo)
+
+    w = sub.add_parser(
+        "view",
+        help="open MuJoCo's interactive viewer on a preset (servo sliders; needs a display)",
+    )
+    w.add_argument("--variant", choices=sorted(PRESETS), default="secr")
+    w.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    w.set_defaults(func=_cmd_view)
 
     j = sub.add_parser(
         "mjcf",

@@ -233,3 +233,17 @@ def test_demo_checks_its_output_paths_before_the_episode(tmp_path):
 
     with pytest.raises(ValueError, match="invalid json_path="):
         run_demo("curl", json_path=tmp_path, progress=False)
+
+
+def test_view_without_a_display_is_one_line_error(monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(SystemExit) as exc:
+        main(["view", "--variant", "ccecr"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("secr-env: error: secr-env view opens MuJoCo's interactive viewer")
+    assert err.count("\n") == 1
+    with pytest.raises(SystemExit):  # bad parameters are reported first, display or not
+        main(["view", "--set", "n_disks=1"])
+    assert "n_disks" in capsys.readouterr().err

@@ -259,6 +259,8 @@ def test_human_render_without_display_raises(monkeypatch):
     e.reset(seed=0)
     with pytest.raises(RuntimeError, match="display"):
         e.render()
+    with pytest.raises(RuntimeError, match="display"):  # human mode draws every step
+        e.step(np.zeros(3, np.float32))
 
 
 @pytest.mark.parametrize("mode", ["sync", "async"])

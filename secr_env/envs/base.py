@@ -27,6 +27,11 @@ from secr_env.tasks.observation import ObservationLayout, RobotObservation
 _WORLD0 = np.zeros(1, dtype=int)  # the rows of a single environment in the task array code
 
 
+def has_display() -> bool:
+    """Whether a window can be opened (``DISPLAY`` or ``WAYLAND_DISPLAY`` is set)."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
     """Base class: robot, servos, observation of the robot state, rendering, divergence.
 
@@ -38,7 +43,9 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             and the episode's duration.
         control_dt_s: control period (s) used when ``frame_skip`` is not given; it must be a
             whole number of timesteps.
-        render_mode: ``"rgb_array"``, ``"depth_array"`` or ``"human"``.
+        render_mode: ``"rgb_array"``, ``"depth_array"`` or ``"human"`` (MuJoCo's passive
+            viewer, drawn after every step; needs a display, else ``step`` and ``render``
+            raise a RuntimeError saying so).
         width, height: frame size in pixels.
         camera_name: a camera of the scene (``side_view``, ``front_view``,
             ``perspective_view``).
@@ -107,6 +114,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self.render_mode = render_mode
         self.width, self.height, self.camera_name = int(width), int(height), camera_name
         self._renderer: mujoco.Renderer | None = None
+        self._viewer: Any = None  # MuJoCo's passive viewer (render_mode="human")
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.sim.control_dt))}
 
         self._robot_observation = RobotObservation(
@@ -192,6 +200,8 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         obs, reward, terminated, info = self.task.step(
             ids, state, a[None], self.sim.setpoint_rad[None], unstable, changed
         )
+        if self.render_mode == "human":  # Gymnasium's convention: human mode draws every step
+            self.render()
         # A diverged simulation was reset: the episode is truncated (info["sim_unstable"]).
         return obs[0], float(reward[0]), bool(terminated[0]), bool(unstable[0]), _row(info)
 
@@ -209,12 +219,18 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             gym.logger.warn("render() called without a render_mode; pass render_mode=...")
             return None
         if self.render_mode == "human":
-            if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+            if not has_display():
                 raise RuntimeError(
                     "render_mode='human' needs a display (DISPLAY is not set); "
                     "use render_mode='rgb_array' with MUJOCO_GL=egl instead"
                 )
-            raise RuntimeError("render_mode='human' is not supported yet; use 'rgb_array'")
+            if self._viewer is None:
+                import mujoco.viewer  # only with a display: it loads the windowing library
+
+                self._viewer = mujoco.viewer.launch_passive(self.model, self.data)
+            if self._viewer.is_running():
+                self._viewer.sync()
+            return None
         if self._renderer is None:
             self._renderer = mujoco.Renderer(self.model, height=self.height, width=self.width)
         r = self._renderer
@@ -230,6 +246,9 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
 
     # --- episode state: pickling, teacher forcing ------------------------------------------
     def get_episode_state(self) -> dict[str, Any]:
