@@ -140,7 +140,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
     import time
 
     import mujoco
-    import mujoco.viewer
+    from mujoco import viewer as mujoco_viewer
 
     from secr_env.sim import RobotIndex
 
@@ -149,7 +149,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
     idx = RobotIndex.from_model(model, params)
     # MuJoCo's own viewer; its Control panel's sliders set the servos (ctrl of the first
     # pole, rad). Each servo's second pole follows its first, as the environments write them.
-    with mujoco.viewer.launch_passive(model, data) as viewer:
+    with mujoco_viewer.launch_passive(model, data) as viewer:
         while viewer.is_running():
             start = time.perf_counter()
             idx.write_servo_ctrl(data.ctrl, data.ctrl[idx.actuator].copy())

@@ -225,9 +225,11 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                     "use render_mode='rgb_array' with MUJOCO_GL=egl instead"
                 )
             if self._viewer is None:
-                import mujoco.viewer  # only with a display: it loads the windowing library
+                # Imported only with a display (it loads the windowing library); "from"
+                # keeps the module-level name mujoco out of this function's locals.
+                from mujoco import viewer as mujoco_viewer
 
-                self._viewer = mujoco.viewer.launch_passive(self.model, self.data)
+                self._viewer = mujoco_viewer.launch_passive(self.model, self.data)
             if self._viewer.is_running():
                 self._viewer.sync()
             return None
