@@ -434,9 +434,12 @@ def test_sigkill_at_random_moments_then_resume_loses_nothing(tmp_path: Path):
         time.sleep(float(rng.uniform(0.0, 2.0)))
         proc.kill()
         proc.wait()
-        for p in run.glob("*.zip"):
+        # A kill in the middle of an atomic write leaves its hidden ".*.partial*" temporary
+        # (the next run removes it); every real file must load.
+        files = [p for p in run.iterdir() if not p.name.startswith(".")]
+        for p in (f for f in files if f.suffix == ".zip"):
             assert load_model(p).num_timesteps > 0, p
-        for p in run.glob("*.npz"):
+        for p in (f for f in files if f.suffix == ".npz"):
             with np.load(p, allow_pickle=False) as z:
                 assert z.files, p
         if (run / "config.json").exists():
@@ -445,6 +448,11 @@ def test_sigkill_at_random_moments_then_resume_loses_nothing(tmp_path: Path):
             steps = np.load(run / "evaluations.npz")["timesteps"]
             assert np.all(np.diff(steps) > 0), (attempt, steps)  # one entry per evaluation
     assert len(list(run.glob("ppo_*_steps.zip"))) >= 5  # every attempt made progress
+    # The temporaries of killed writes are gone once a run starts in the directory again.
+    from secr_env.training.run import _remove_partials
+
+    _remove_partials(run)
+    assert not list(run.glob(".*.partial*"))
 
 
 @pytest.mark.parametrize(
