@@ -24,8 +24,8 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
             which a rename would replace; checked before anything is written.
     """
     target = Path(os.path.realpath(path))
-    if target.exists() and not target.is_file():
-        kind = "a directory" if target.is_dir() else "not a regular file"
+    kind = _not_a_file(target)
+    if kind:
         raise ValueError(f"output path {os.fspath(path)!r} is {kind}: allowed a file path")
     mode = stat.S_IMODE(target.stat().st_mode) if target.exists() else None
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -59,6 +59,24 @@ def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
     return Path(path)
 
 
+def _not_a_file(target: Path) -> str | None:
+    """What ``target`` is if it exists and is not a regular file (a rename would replace it),
+    else None."""
+    if not target.exists() or target.is_file():
+        return None
+    return "a directory" if target.is_dir() else "not a regular file"
+
+
+def _check_writable(location: Path, name: str, shown: str) -> None:
+    """ValueError naming ``name`` unless the nearest existing directory at or above
+    ``location`` is a writable directory."""
+    parent = location
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"invalid {name}={shown!r}: {parent} is not a writable directory")
+
+
 def check_output_path(path: str | os.PathLike[str], name: str) -> Path:
     """``path`` as a :class:`Path` if a file can be written there; else ``ValueError`` naming
     the argument ``name``. For commands to call before their long work starts.
@@ -67,14 +85,17 @@ def check_output_path(path: str | os.PathLike[str], name: str) -> Path:
     location whose nearest existing parent is not a writable directory.
     """
     target = Path(os.path.realpath(path))
-    if target.exists() and not target.is_file():
-        kind = "a directory" if target.is_dir() else "not a regular file"
+    kind = _not_a_file(target)
+    if kind:
         raise ValueError(f"invalid {name}={os.fspath(path)!r}: it is {kind} (allowed a file path)")
-    parent = target.parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
-        raise ValueError(
-            f"invalid {name}={os.fspath(path)!r}: {parent} is not a writable directory"
-        )
+    _check_writable(target.parent, name, os.fspath(path))
+    return Path(path)
+
+
+def check_output_dir(
+    path: str | os.PathLike[str], name: str, shown: str | os.PathLike[str] | None = None
+) -> Path:
+    """``path`` as a :class:`Path` if it is, or can be made, a writable directory; else
+    ``ValueError`` naming the argument ``name`` (with the value ``shown``, default ``path``)."""
+    _check_writable(Path(path), name, os.fspath(path if shown is None else shown))
     return Path(path)

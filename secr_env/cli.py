@@ -14,7 +14,6 @@ import json
 import sys
 import typing
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any, NoReturn, Protocol
 
 from secr_env.model.params import PRESETS, RobotParams
@@ -119,9 +118,9 @@ def _cmd_mjcf(args: argparse.Namespace) -> int:
     from secr_env.model.standalone import write_standalone
 
     if args.out is not None:
-        from secr_env._io import check_output_path
+        from secr_env._io import check_output_dir
 
-        check_output_path(Path(args.out) / "probe.xml", "--out")
+        check_output_dir(args.out, "--out")
     for path in write_standalone(args.out):
         print(f"wrote {path}")
     return 0

@@ -181,7 +181,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
                 f"invalid action shape {a.shape}: allowed (3,) = [bending servo, "
                 "contraction servo A, contraction servo B]"
             )
-        if not math.isfinite(a.sum()):  # NaN or inf anywhere make the sum non-finite
+        if not np.isfinite(a).all():
             raise ValueError(
                 f"invalid action {a.tolist()}: NaN or inf (allowed finite values, "
                 "clipped to [-1, 1])"

@@ -178,8 +178,7 @@ class Task:
         """
         self.prev_action[ids], self.last_action[ids] = self.last_action[ids], actions
         self._scene_changed(changed, s)
-        m = self._measure(ids, s)
-        m["tension"] = self.idx.tensions_from_forces(s.actuator_force[ids])
+        m = self._measured(ids, s)
         terms, success, terminated = self._terms(ids, s, m, unstable)
         change = self.last_action[ids] - self.prev_action[ids]
         terms["control"] = -self.weights["control"] * (change * change).sum(axis=1)
@@ -199,12 +198,18 @@ class Task:
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Observation (n, obs_dim) float32 and ``info`` of worlds ``ids`` without a step
         (after a reset): ``is_success`` False, no reward terms."""
-        m = self._measure(ids, s)
-        m["tension"] = self.idx.tensions_from_forces(s.actuator_force[ids])
+        m = self._measured(ids, s)
         none = np.zeros(len(ids), dtype=bool)
         info = self._common_info(ids, s, none, none.copy())
         info.update(self._task_info(ids, s, m))
         return self._obs(ids, s, setpoints, m, None), info
+
+    def _measured(self, ids: np.ndarray, s: BatchState) -> dict[str, Any]:
+        """:meth:`_measure` plus ``"tension"``, the tendon tensions (N, (n, 3)) that the
+        robot observation and the tasks' terms share."""
+        m = self._measure(ids, s)
+        m["tension"] = self.idx.tensions_from_forces(s.actuator_force[ids])
+        return m
 
     # --- subclass hooks ------------------------------------------------------------------
     def _task_layout(self) -> ObservationLayout:
@@ -214,8 +219,8 @@ class Task:
         """Record what the task needs from the worlds whose scene just changed."""
 
     def _measure(self, ids: np.ndarray, s: BatchState) -> dict[str, Any]:
-        """Quantities of worlds ``ids`` that the terms, observation and info share (the step
-        adds ``"tension"``, the tendon tensions, N, (n, 3))."""
+        """Quantities of worlds ``ids`` that the terms, observation and info share
+        (:meth:`_measured` adds ``"tension"``)."""
         return {}
 
     def _terms(

@@ -16,7 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from secr_env._checks import check_choice, check_int
-from secr_env._io import write_text_atomic
+from secr_env._io import check_output_dir, write_text_atomic
+from secr_env.training.checkpoints import NormalizationStats
 from secr_env.training.envs import VEC_BACKENDS
 from secr_env.training.hyperparams import ALGOS, algo_kwargs, check_algo_keys, load_hyperparams
 
@@ -157,11 +158,7 @@ def _check_run_dir(run_dir: Path, cfg: TrainConfig) -> None:
     """ValueError, before anything is built, if the run directory cannot be used."""
     if run_dir.exists() and not run_dir.is_dir():
         raise ValueError(f"invalid log_dir: the run directory {run_dir} exists and is a file")
-    parent = run_dir
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
-        raise ValueError(f"invalid log_dir={cfg.log_dir!r}: {parent} is not a writable directory")
+    check_output_dir(run_dir, "log_dir", cfg.log_dir)
     if cfg.resume is None and not cfg.overwrite and _has_products(run_dir):
         raise ValueError(
             f"run directory {run_dir} already holds a run: pass resume (--resume CHECKPOINT) "
@@ -308,9 +305,10 @@ def train(cfg: TrainConfig) -> TrainResult:
 
     if cfg.vecnormalize is not None and cfg.resume is None:
         raise ValueError("vecnormalize is for resuming: give resume too")
+    stats = None
     if cfg.resume is not None:
         resumed_algo = infer_algo(cfg.resume)  # validates the checkpoint before anything starts
-        load_vecnormalize_stats(cfg.resume, cfg.vecnormalize)  # and its statistics
+        stats = load_vecnormalize_stats(cfg.resume, cfg.vecnormalize)  # and its statistics
         if resumed_algo != cfg.algo:
             raise ValueError(f"checkpoint {cfg.resume} is a {resumed_algo} model, not {cfg.algo}")
     if cfg.tensorboard and importlib.util.find_spec("tensorboard") is None:
@@ -334,7 +332,7 @@ def train(cfg: TrainConfig) -> TrainResult:
         if cfg.overwrite and cfg.resume is None:
             _remove_products(run_dir)
         _remove_partials(run_dir)
-        return _train_in(cfg, run_dir, hp, timesteps, n_envs, normalize, norm_kwargs)
+        return _train_in(cfg, run_dir, hp, timesteps, n_envs, normalize, norm_kwargs, stats)
 
 
 def _train_in(
@@ -345,7 +343,10 @@ def _train_in(
     n_envs: int,
     normalize: bool,
     norm_kwargs: dict[str, Any],
+    stats: NormalizationStats | None,
 ) -> TrainResult:
+    """The training itself, in a checked and locked run directory; ``stats``: the checked
+    normalisation statistics to resume with (None: fresh ones)."""
     import numpy as np
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
@@ -354,7 +355,6 @@ def _train_in(
     from secr_env.training.checkpoints import (
         algo_class,
         load_model,
-        load_vecnormalize_stats,
         save_model_atomic,
         save_vecnormalize_atomic,
     )
@@ -372,7 +372,6 @@ def _train_in(
             vec_backend=cfg.vec_backend,
         )
         if normalize:
-            stats = load_vecnormalize_stats(cfg.resume, cfg.vecnormalize) if cfg.resume else None
             venv = (
                 stats.to_vecnormalize(venv)
                 if stats is not None
