@@ -23,12 +23,13 @@ ENV = "SECR-Bend-v0"
 ENV_KWARGS = {"max_episode_steps": 50}
 TINY = """\
 default:
+  policy: MlpPolicy
+  n_timesteps: 1000
   n_steps: 64
   batch_size: 64
   n_epochs: 1
   normalize: false
-  policy_kwargs:
-    net_arch: {pi: [16], vf: [16]}
+  policy_kwargs: "dict(net_arch=dict(pi=[16], vf=[16]))"
 """
 
 
@@ -47,7 +48,7 @@ def _train_cmd(tmp: Path, *extra: str) -> list[str]:
         ENV,
         "--algo",
         "ppo",
-        "--hyperparams",
+        "--conf-file",
         str(_hp(tmp)),
         "--log-dir",
         str(tmp / "logs"),
@@ -86,7 +87,7 @@ def _config(tmp: Path, **kw) -> TrainConfig:
         n_envs=1,
         seed=0,
         env_kwargs=dict(ENV_KWARGS),
-        hyperparams=str(_hp(tmp)),
+        conf_file=str(_hp(tmp)),
         log_dir=str(tmp / "logs"),
         progress=False,
     )
@@ -234,7 +235,8 @@ def test_scripted_warm_start_clones_the_grasp(tmp_path):
     run records it, and the warm-started model alone is saved."""
     hp = tmp_path / "hp.yml"
     hp.write_text(
-        "default:\n  n_steps: 64\n  batch_size: 64\n  n_epochs: 1\n"
+        "default:\n  policy: MlpPolicy\n  n_timesteps: 64\n  n_steps: 64\n  batch_size: 64\n"
+        "  n_epochs: 1\n"
         "  normalize: {norm_obs: true, norm_reward: false}\n"
         "  policy_kwargs:\n    net_arch: {pi: [32, 32], vf: [32, 32]}\n"
     )
@@ -243,7 +245,7 @@ def test_scripted_warm_start_clones_the_grasp(tmp_path):
         timesteps=64,
         n_envs=1,
         env_kwargs={"observation": "object", "max_episode_steps": 60},
-        hyperparams=str(hp),
+        conf_file=str(hp),
         log_dir=str(tmp_path / "logs"),
         progress=False,
         pretrain_episodes=3,
@@ -277,7 +279,7 @@ def test_tensorboard_logs_are_written(tmp_path):
         timesteps=128,
         n_envs=1,
         env_kwargs=ENV_KWARGS,
-        hyperparams=str(_hp(tmp_path)),
+        conf_file=str(_hp(tmp_path)),
         log_dir=str(tmp_path / "logs"),
         progress=False,
         tensorboard=True,
@@ -318,8 +320,20 @@ def test_train_py_reports_user_errors_in_one_line(tmp_path: Path):
             ["--resume", "missing.zip"],
             "secr-env: error: no checkpoint at missing.zip",
         ),
-        (["--hyperparams", "bad.yml"], "secr-env: error: bad.yml: not valid YAML"),
-        (["--hyperparams", "unknown.yml"], "secr-env: error: unknown.yml: unknown key(s) ['nope']"),
+        (["--conf-file", "bad.yml"], "secr-env: error: bad.yml: not valid YAML"),
+        (["--conf-file", "unknown.yml"], "secr-env: error: unknown.yml: unknown key(s) ['nope']"),
+        (["--conf-file", "absent.yml"], "secr-env: error: invalid conf_file='absent.yml'"),
+        (["--conf-file", "zoo_only.yml"], "secr-env: error: zoo_only.yml: ['frame_stack'] are"),
+        (["--hyperparams", "hp.yml"], "secr-env: error: --hyperparams takes key:value pairs"),
+        (["--hyperparams", "gamma"], "secr-env: error: --hyperparams: 'gamma' is not key:value"),
+        (
+            ["--hyperparams", "policy_kwargs:__import__('os')"],
+            "secr-env: error: --hyperparams policy_kwargs: \"__import__('os')\" is not a literal",
+        ),
+        (
+            ["--hyperparams", "env_wrapper:'os.system'"],
+            "secr-env: error: invalid env_wrapper='os.system': allowed classes of",
+        ),
         (["--vecnormalize", "x.npz"], "secr-env: error: vecnormalize is for resuming"),
     ],
 )
@@ -328,7 +342,9 @@ def test_train_command_reports_user_errors_in_one_line(tmp_path, monkeypatch, ca
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "bad.yml").write_text("default: [unclosed\n")
-    (tmp_path / "unknown.yml").write_text("default:\n  nope: 3\n")
+    entry = "default:\n  policy: MlpPolicy\n  n_timesteps: 64\n"
+    (tmp_path / "unknown.yml").write_text(entry + "  nope: 3\n")
+    (tmp_path / "zoo_only.yml").write_text(entry + "  frame_stack: 4\n")
     with pytest.raises(SystemExit) as exc:
         main(["train", "--env", ENV, "--log-dir", "logs", "--no-progress", *argv])
     assert exc.value.code == 2
@@ -337,25 +353,118 @@ def test_train_command_reports_user_errors_in_one_line(tmp_path, monkeypatch, ca
     assert not (tmp_path / "logs").exists()
 
 
-def test_hyperparameter_file_keyed_by_another_id(tmp_path: Path):
+def test_hyperparameter_files_are_read_as_rl_zoo3_reads_them(tmp_path: Path):
+    """rl-zoo3's semantics: the id's entry whole (not merged with ``default`` or the shipped
+    file), else ``default``; overrides replace single keys; other top-level keys are an error."""
     from secr_env.training.hyperparams import load_hyperparams
 
     other = tmp_path / "other.yml"
     other.write_text("SECR-Grasp-v0:\n  gamma: 0.9\n")
-    assert load_hyperparams("ppo", "SECR-Grasp-v0", other)["gamma"] == 0.9
+    assert load_hyperparams("ppo", "SECR-Grasp-v0", other) == {"gamma": 0.9}
     with pytest.raises(ValueError, match="no entry for 'SECR-Bend-v0' and no 'default'"):
         load_hyperparams("ppo", "SECR-Bend-v0", other)
+    both = tmp_path / "both.yml"
+    both.write_text("default:\n  gamma: 0.8\n  n_steps: 64\nSECR-Grasp-v0:\n  gamma: 0.9\n")
+    assert load_hyperparams("ppo", "SECR-Grasp-v0", both) == {"gamma": 0.9}
+    assert load_hyperparams("ppo", "SECR-Bend-v0", both) == {"gamma": 0.8, "n_steps": 64}
+    assert load_hyperparams("ppo", "SECR-Bend-v0", both, {"gamma": 0.7})["gamma"] == 0.7
     mixed = tmp_path / "mixed.yml"
     mixed.write_text("default:\n  gamma: 0.9\nn_steps: 64\n")
     with pytest.raises(ValueError, match=r"\['n_steps'\] are neither env ids"):
         load_hyperparams("ppo", "SECR-Bend-v0", mixed)
-    flat = tmp_path / "flat.yml"
-    flat.write_text("gamma: 0.8\n")
-    assert load_hyperparams("ppo", "SECR-Bend-v0", flat)["gamma"] == 0.8
     # The fast model's ids train with the full model's settings.
     assert load_hyperparams("ppo", "SECRPlanar-Grasp-v0") == load_hyperparams(
         "ppo", "SECR-Grasp-v0"
     )
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_shipped_files_are_complete_zoo_entries(algo):
+    """Every registered id has its own complete entry (rl-zoo3 does not merge ``default`` in):
+    each passes the key check, and the zoo's own reader (``yaml.safe_load``) sees the same."""
+    import yaml
+
+    import secr_env
+    from secr_env.training.hyperparams import (
+        algo_kwargs,
+        check_algo_keys,
+        load_hyperparams,
+        shipped_hyperparams_path,
+    )
+
+    raw = yaml.safe_load(shipped_hyperparams_path(algo).read_text())
+    for env_id in secr_env.env_ids():
+        assert env_id in raw, env_id
+        hp = load_hyperparams(algo, env_id)
+        assert hp == raw[env_id]
+        check_algo_keys(algo, hp)
+        kwargs = algo_kwargs(algo, hp, 3)
+        assert isinstance(kwargs["policy_kwargs"], dict)
+    import secr_env.hyperparams.ppo as module  # what rl-zoo3's --conf-file imports
+
+    assert module.hyperparams == yaml.safe_load(shipped_hyperparams_path("ppo").read_text())
+
+
+def test_literal_parser_reads_zoo_strings_and_runs_nothing():
+    import torch.nn
+
+    from secr_env._literal import parse_key_values, parse_literal
+
+    text = "dict(net_arch=dict(pi=[64, 64], vf=[64]), activation_fn=nn.ReLU, log_std_init=-2)"
+    assert parse_literal(text) == {
+        "net_arch": {"pi": [64, 64], "vf": [64]},
+        "activation_fn": torch.nn.ReLU,
+        "log_std_init": -2,
+    }
+    assert parse_literal("{'norm_obs': True, 'norm_reward': False}") == {
+        "norm_obs": True,
+        "norm_reward": False,
+    }
+    assert parse_literal("th.nn.Tanh") is torch.nn.Tanh
+    assert parse_key_values(["gamma:0.98", "lr:'lin_3e-4'"], "x") == {
+        "gamma": 0.98,
+        "lr": "lin_3e-4",
+    }
+    for bad in (
+        "__import__('os').system('x')",
+        "open('f')",
+        "nn.functional.relu",
+        "os.sep",
+        "1 + 2",
+        "dict(**x)",
+        "[x for x in y]",
+        "nn.Nope",
+        "-'a'",
+    ):
+        with pytest.raises(ValueError):
+            parse_literal(bad)
+
+
+def test_env_wrapper_and_env_kwargs_of_the_file_are_applied(tmp_path: Path):
+    """rl-zoo3's ``env_wrapper`` (class path with kwargs, Monitor innermost) and ``env_kwargs``
+    (the command line's win) reach the training envs."""
+    from secr_env.training.envs import EnvFactory
+    from secr_env.training.hyperparams import wrapper_specs
+
+    specs = wrapper_specs([{"gymnasium.wrappers.TimeLimit": {"max_episode_steps": 7}}])
+    env = EnvFactory(ENV, {"max_episode_steps": 50}, specs)()
+    assert type(env).__name__ == "TimeLimit" and type(env.env).__name__ == "Monitor"
+    env.reset(seed=0)
+    steps = 0
+    while True:
+        steps += 1
+        *_, terminated, truncated, _ = env.step(env.action_space.sample() * 0)
+        if terminated or truncated:
+            break
+    assert steps == 7
+    env.close()
+    hp = tmp_path / "hp.yml"
+    hp.write_text(TINY + "  env_kwargs: {max_episode_steps: 30, observation: object}\n")
+    cfg = TrainConfig(env="SECR-Grasp-v0", conf_file=str(hp), env_kwargs={"max_episode_steps": 9})
+    assert cfg.resolved_env_kwargs(cfg.resolved_hyperparams()) == {
+        "max_episode_steps": 9,
+        "observation": "object",
+    }
 
 
 def test_a_second_run_into_the_same_directory_needs_resume_or_overwrite(tmp_path: Path):

@@ -325,8 +325,9 @@ def _tiny_ppo_hyperparams(tmp_path, n_steps: int):
     """A hyperparameter YAML for a PPO run of a few seconds: ``n_steps`` per update, tiny nets."""
     hp = tmp_path / "tiny.yml"
     hp.write_text(
-        f"default:\n  n_steps: {n_steps}\n  batch_size: {n_steps}\n  n_epochs: 1\n"
-        "  normalize: false\n  policy_kwargs:\n    net_arch: {pi: [16], vf: [16]}\n"
+        f"default:\n  policy: MlpPolicy\n  n_timesteps: 1000\n  n_steps: {n_steps}\n"
+        f"  batch_size: {n_steps}\n  n_epochs: 1\n  normalize: false\n"
+        "  policy_kwargs: 'dict(net_arch=dict(pi=[16], vf=[16]))'\n"
     )
     return hp
 
@@ -338,7 +339,7 @@ def test_train_cli_runs_with_vec_backend_cpu(tmp_path):
 
     hp = _tiny_ppo_hyperparams(tmp_path, 64)
     argv = ["--env", "SECR-Bend-v0", "--algo", "ppo", "--timesteps", "256", "--n-envs", "2"]
-    argv += ["--vec-backend", "cpu", "--hyperparams", str(hp), "--log-dir", str(tmp_path)]
+    argv += ["--vec-backend", "cpu", "--conf-file", str(hp), "--log-dir", str(tmp_path)]
     argv += ["--env-kwargs", '{"max_episode_steps": 50}', "--no-progress", "--seed", "1"]
     assert main(argv) == 0
     run = tmp_path / "SECR-Bend-v0_ppo_s1"
@@ -355,7 +356,7 @@ def test_train_cli_runs_every_task_batched(tmp_path):
 
     hp = _tiny_ppo_hyperparams(tmp_path, 32)
     common = ["--algo", "ppo", "--timesteps", "128", "--n-envs", "2", "--vec-backend", "cpu"]
-    common += ["--hyperparams", str(hp), "--log-dir", str(tmp_path), "--no-progress"]
+    common += ["--conf-file", str(hp), "--log-dir", str(tmp_path), "--no-progress"]
     common += ["--env-kwargs", '{"max_episode_steps": 20}', "--seed", "1"]
     for env_id in ("SECR-Grasp-v0", "SECR-Bend-v0"):  # every task runs batched
         assert main(["--env", env_id, *common]) == 0

@@ -1,5 +1,5 @@
-# SAC hyper-parameters, keyed by env id (rl-baselines3-zoo style); see ppo.yml.
-default:
+# SAC hyper-parameters for secr-env in rl-baselines3-zoo's format; see ppo.yml.
+default: &default
   policy: MlpPolicy
   n_timesteps: 500000
   n_envs: 1
@@ -13,17 +13,18 @@ default:
   train_freq: 1
   gradient_steps: 1
   ent_coef: auto
-  policy_kwargs:
-    net_arch: [256, 256]
+  monitor_kwargs: "dict(info_keywords=('is_success',))"
+  policy_kwargs: "dict(net_arch=[256, 256])"
 
-SECR-Bend-v0: {}
-CCECR-Bend-v0: {}
-SECR-Contract-v0: {}
-CCECR-Contract-v0: {}
+SECR-Bend-v0: *default
+CCECR-Bend-v0: *default
+SECR-Contract-v0: *default
+CCECR-Contract-v0: *default
 # Grasp: observations span N (contact force) to mm, so they are normalised (not the reward).
 # On 2 CPU cores the default update (256x256 nets, batch 256, one update per step) runs at
 # ~30 steps/s; 128x128 nets, batch 128 and an update every 2nd step run ~5x faster.
 SECR-Grasp-v0: &secr_grasp
+  <<: *default
   n_timesteps: 1000000
   buffer_size: 500000
   learning_starts: 10000
@@ -31,12 +32,12 @@ SECR-Grasp-v0: &secr_grasp
   train_freq: 2
   gradient_steps: 1
   normalize: {norm_obs: true, norm_reward: false}
-  policy_kwargs:
-    net_arch: [128, 128]
+  policy_kwargs: "dict(net_arch=[128, 128])"
 CCECR-Grasp-v0: &ccecr_grasp
+  <<: *default
   n_timesteps: 1000000
 # The fast planar model: the same settings as the full model's ids.
-SECRPlanar-Bend-v0: {}
-CCECRPlanar-Bend-v0: {}
+SECRPlanar-Bend-v0: *default
+CCECRPlanar-Bend-v0: *default
 SECRPlanar-Grasp-v0: *secr_grasp
 CCECRPlanar-Grasp-v0: *ccecr_grasp

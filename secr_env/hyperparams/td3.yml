@@ -1,6 +1,6 @@
-# TD3 hyper-parameters, keyed by env id (rl-baselines3-zoo style); see ppo.yml.
-# ``noise_type: normal`` with ``noise_std`` adds Gaussian action noise.
-default:
+# TD3 hyper-parameters for secr-env in rl-baselines3-zoo's format; see ppo.yml.
+# 'noise_type: normal' with 'noise_std' adds Gaussian action noise (as in the zoo).
+default: &default
   policy: MlpPolicy
   n_timesteps: 500000
   n_envs: 1
@@ -15,19 +15,21 @@ default:
   gradient_steps: 1
   noise_type: normal
   noise_std: 0.1
-  policy_kwargs:
-    net_arch: [400, 300]
+  monitor_kwargs: "dict(info_keywords=('is_success',))"
+  policy_kwargs: "dict(net_arch=[400, 300])"
 
-SECR-Bend-v0: {}
-CCECR-Bend-v0: {}
-SECR-Contract-v0: {}
-CCECR-Contract-v0: {}
+SECR-Bend-v0: *default
+CCECR-Bend-v0: *default
+SECR-Contract-v0: *default
+CCECR-Contract-v0: *default
 SECR-Grasp-v0: &secr_grasp
+  <<: *default
   n_timesteps: 1000000
 CCECR-Grasp-v0: &ccecr_grasp
+  <<: *default
   n_timesteps: 1000000
 # The fast planar model: the same settings as the full model's ids.
-SECRPlanar-Bend-v0: {}
-CCECRPlanar-Bend-v0: {}
+SECRPlanar-Bend-v0: *default
+CCECRPlanar-Bend-v0: *default
 SECRPlanar-Grasp-v0: *secr_grasp
 CCECRPlanar-Grasp-v0: *ccecr_grasp

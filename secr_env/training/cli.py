@@ -27,6 +27,31 @@ def _json_dict(text: str) -> dict:
     return value
 
 
+class _KeyValues(argparse.Action):
+    """rl-zoo3's ``key:value ...`` pairs (values are Python literals, parsed, never evaluated);
+    for ``--env-kwargs`` also one JSON object."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from secr_env._literal import parse_key_values
+
+        items = list(values)
+        if len(items) == 1 and items[0].lstrip().startswith("{"):
+            value = _json_dict(items[0]) if self.dest == "env_kwargs" else None
+            if value is None:
+                parser.error(f"{option_string}: give key:value pairs (e.g. gamma:0.98)")
+        else:
+            if self.dest == "hyperparams" and any(v.endswith((".yml", ".yaml")) for v in items):
+                parser.error(
+                    f"{option_string} takes key:value pairs (as in rl-zoo3); "
+                    "give a YAML file with --conf-file"
+                )
+            try:
+                value = parse_key_values(items, option_string)
+            except ValueError as exc:
+                parser.error(str(exc))
+        setattr(namespace, self.dest, value)
+
+
 def _add_vecnormalize_arg(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--vecnormalize",
@@ -40,17 +65,59 @@ def _add_vecnormalize_arg(p: argparse.ArgumentParser) -> None:
 def _add_train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--env", required=True, help="env id, e.g. SECR-Bend-v0")
     p.add_argument("--algo", choices=ALGOS, default="ppo")
-    p.add_argument("--timesteps", type=int, default=None, help="default: n_timesteps of the YAML")
+    p.add_argument(
+        "-n",
+        "--n-timesteps",
+        "--timesteps",
+        dest="timesteps",
+        type=int,
+        default=None,
+        help="default: n_timesteps of the hyper-parameters",
+    )
     p.add_argument("--n-envs", type=int, default=None, help="default: n_envs of the YAML")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--env-kwargs", type=_json_dict, default={}, help="JSON object for gym.make")
-    p.add_argument("--hyperparams", default=None, help="YAML merged over the shipped one")
-    p.add_argument("--log-dir", default="logs", help="run dir is DIR/<env>_<algo>_s<seed>/")
+    p.add_argument(
+        "--env-kwargs",
+        nargs="+",
+        action=_KeyValues,
+        default={},
+        metavar="KEY:VALUE",
+        help="keyword arguments of gym.make: key:value pairs (rl-zoo3) or one JSON object",
+    )
+    p.add_argument(
+        "-conf",
+        "--conf-file",
+        default=None,
+        metavar="YAML",
+        help="an rl-zoo3 hyper-parameter file replacing the shipped one "
+        "(secr_env/hyperparams/<algo>.yml)",
+    )
+    p.add_argument(
+        "-params",
+        "--hyperparams",
+        nargs="+",
+        action=_KeyValues,
+        default={},
+        metavar="KEY:VALUE",
+        help="replace single hyper-parameters, e.g. n_steps:256 "
+        'policy_kwargs:"dict(net_arch=[64, 64])" (Python literals, as in rl-zoo3)',
+    )
+    p.add_argument(
+        "-f",
+        "--log-folder",
+        "--log-dir",
+        dest="log_dir",
+        default="logs",
+        help="run dir is DIR/<env>_<algo>_s<seed>/",
+    )
     p.add_argument("--save-freq", type=int, default=0, help="checkpoint every N env steps")
     p.add_argument("--eval-freq", type=int, default=0, help="evaluate every N env steps")
     p.add_argument("--eval-episodes", type=int, default=10)
     p.add_argument(
+        "-i",
+        "--trained-agent",
         "--resume",
+        dest="resume",
         default=None,
         metavar="CHECKPOINT",
         help="continue from this .zip (pickled objects inside: load only checkpoints you trust)",
@@ -73,7 +140,14 @@ def _add_train_args(p: argparse.ArgumentParser) -> None:
         "statistics and evaluations); without it such a directory needs --resume",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--torch-threads", type=int, default=1, help="1 (default) for determinism")
+    p.add_argument(
+        "--num-threads",
+        "--torch-threads",
+        dest="torch_threads",
+        type=int,
+        default=1,
+        help="torch threads: 1 (default) for determinism",
+    )
     p.add_argument(
         "--vec-backend",
         choices=VEC_BACKENDS,
@@ -112,6 +186,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
         n_envs=args.n_envs,
         seed=args.seed,
         env_kwargs=args.env_kwargs,
+        conf_file=args.conf_file,
         hyperparams=args.hyperparams,
         log_dir=args.log_dir,
         save_freq=args.save_freq,

@@ -18,15 +18,26 @@ def qualified_id(env_id: str) -> str:
 
 
 class EnvFactory:
-    """Picklable env constructor: ``gym.make("secr_env:ID", **kwargs)`` wrapped in a Monitor.
+    """Picklable env constructor: ``gym.make("secr_env:ID", **kwargs)`` wrapped in a Monitor and
+    then in ``wrappers`` (rl-zoo3's ``env_wrapper``, as ``[(class path, kwargs), ...]``; the
+    order of SB3's ``make_vec_env``).
 
     In a worker process it ignores SIGINT, so a Ctrl-C in the terminal (sent to the whole process
     group) reaches only the trainer, which saves and then closes the workers cleanly.
     """
 
-    def __init__(self, env_id: str, env_kwargs: dict[str, Any] | None = None, **make_kw: Any):
+    def __init__(
+        self,
+        env_id: str,
+        env_kwargs: dict[str, Any] | None = None,
+        wrappers: list[tuple[str, dict[str, Any]]] | None = None,
+        monitor_kwargs: dict[str, Any] | None = None,
+        **make_kw: Any,
+    ):
         self.env_id = qualified_id(env_id)
         self.env_kwargs = dict(env_kwargs or {})
+        self.wrappers = list(wrappers or [])
+        self.monitor_kwargs = {"info_keywords": INFO_KEYWORDS, **(monitor_kwargs or {})}
         self.make_kw = make_kw
 
     def __call__(self):
@@ -35,8 +46,10 @@ class EnvFactory:
 
         if multiprocessing.parent_process() is not None:
             signal.signal(signal.SIGINT, signal.SIG_IGN)
+        from secr_env.training.hyperparams import apply_wrappers
+
         env = gym.make(self.env_id, **self.env_kwargs, **self.make_kw)
-        return Monitor(env, info_keywords=INFO_KEYWORDS)
+        return apply_wrappers(Monitor(env, **self.monitor_kwargs), self.wrappers)
 
 
 def make_vec_env(
@@ -45,6 +58,8 @@ def make_vec_env(
     seed: int,
     env_kwargs: dict[str, Any] | None = None,
     vec_backend: str = "none",
+    wrappers: list[tuple[str, dict[str, Any]]] | None = None,
+    monitor_kwargs: dict[str, Any] | None = None,
     **make_kw: Any,
 ):
     """The training VecEnv; env ``i`` seeded ``seed+i``.
@@ -65,6 +80,8 @@ def make_vec_env(
         raise ValueError(
             f"invalid vec_backend={vec_backend!r}: allowed one of {list(VEC_BACKENDS)}"
         )
+    if vec_backend != "none" and wrappers:
+        raise ValueError("wrappers need vec_backend='none' (a batched env has no env to wrap)")
     if vec_backend != "none":
         from secr_env.vector import BatchedVectorEnv, SB3BatchedVecEnv
 
@@ -75,9 +92,13 @@ def make_vec_env(
             backend=vec_backend,
             **kwargs,
         )
-        venv = VecMonitor(SB3BatchedVecEnv(batched), info_keywords=INFO_KEYWORDS)
+        keywords = (monitor_kwargs or {}).get("info_keywords", INFO_KEYWORDS)
+        venv = VecMonitor(SB3BatchedVecEnv(batched), info_keywords=tuple(keywords))
     else:
-        fns = [EnvFactory(env_id, env_kwargs, **make_kw) for _ in range(n_envs)]
+        fns = [
+            EnvFactory(env_id, env_kwargs, wrappers, monitor_kwargs, **make_kw)
+            for _ in range(n_envs)
+        ]
         venv = SubprocVecEnv(fns, start_method="forkserver") if n_envs > 1 else DummyVecEnv(fns)
     venv.seed(seed)
     venv.action_space.seed(seed)

@@ -19,7 +19,15 @@ from secr_env._checks import check_choice, check_int
 from secr_env._io import check_output_dir, write_text_atomic
 from secr_env.training.checkpoints import NormalizationStats
 from secr_env.training.envs import VEC_BACKENDS
-from secr_env.training.hyperparams import ALGOS, algo_kwargs, check_algo_keys, load_hyperparams
+from secr_env.training.hyperparams import (
+    ALGOS,
+    algo_kwargs,
+    as_mapping,
+    check_algo_keys,
+    load_hyperparams,
+    normalize_settings,
+    wrapper_specs,
+)
 
 #: Exit codes: 0 finished; 130 interrupted by SIGINT (or KeyboardInterrupt); 143 by SIGTERM.
 EXIT_SIGINT = 128 + signal.SIGINT
@@ -36,7 +44,10 @@ class TrainConfig:
     n_envs: int | None = None  # None: the hyper-parameters' n_envs
     seed: int = 0
     env_kwargs: dict[str, Any] = dataclasses.field(default_factory=dict)
-    hyperparams: str | None = None
+    #: An rl-zoo3 hyper-parameter file replacing the shipped one (None: the shipped file).
+    conf_file: str | None = None
+    #: Single keys replacing the entry's (rl-zoo3's ``--hyperparams key:value``).
+    hyperparams: dict[str, Any] = dataclasses.field(default_factory=dict)
     log_dir: str = "logs"
     save_freq: int = 0  # total env steps between checkpoints; 0: none
     eval_freq: int = 0  # total env steps between evaluations; 0: none
@@ -76,6 +87,13 @@ class TrainConfig:
         check_choice("vec_backend", self.vec_backend, VEC_BACKENDS)
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"invalid env_kwargs={self.env_kwargs!r}: allowed a dict")
+        if not isinstance(self.hyperparams, dict):
+            raise ValueError(
+                f"invalid hyperparams={self.hyperparams!r}: allowed a dict of keys replacing "
+                "the entry's (a YAML file is conf_file)"
+            )
+        if self.conf_file is not None and not Path(self.conf_file).is_file():
+            raise ValueError(f"invalid conf_file={self.conf_file!r}: no such file")
         if self.pretrain_episodes > 0 and "Grasp" not in self.env:
             raise ValueError(
                 f"invalid pretrain_episodes={self.pretrain_episodes} for env={self.env!r}: "
@@ -83,7 +101,19 @@ class TrainConfig:
             )
         from secr_env.policies.rollout import make_env
 
-        make_env(self.env, **self.env_kwargs).close()
+        make_env(self.env, **self.resolved_env_kwargs(self.resolved_hyperparams())).close()
+
+    def resolved_hyperparams(self) -> dict[str, Any]:
+        """The entry for ``env`` of ``conf_file`` (or the shipped file) with ``hyperparams``
+        applied, its keys and values checked (ValueError)."""
+        hp = load_hyperparams(self.algo, self.env, self.conf_file, self.hyperparams)
+        check_algo_keys(self.algo, hp, self.conf_file or f"{self.algo}.yml")
+        return hp
+
+    def resolved_env_kwargs(self, hp: dict[str, Any]) -> dict[str, Any]:
+        """The entry's ``env_kwargs`` updated with ``env_kwargs`` (the command line wins,
+        as in rl-zoo3)."""
+        return {**as_mapping(hp.get("env_kwargs") or {}, "env_kwargs"), **self.env_kwargs}
 
 
 def _with_previous_config(path: Path, config: dict[str, Any], resuming: bool) -> dict[str, Any]:
@@ -122,7 +152,7 @@ def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
         cfg.pretrain_episodes,
         cfg.seed + 20_000,
         float(model.gamma),
-        cfg.env_kwargs,
+        cfg.resolved_env_kwargs(cfg.resolved_hyperparams()),
         action_noise=0.0,
     )
     fit = pretrain_from_scripted(model, demos, seed=cfg.seed)
@@ -315,13 +345,17 @@ def train(cfg: TrainConfig) -> TrainResult:
         raise ValueError(
             "tensorboard=True needs the tensorboard package: pip install -e '.[train]'"
         )
-    hp = load_hyperparams(cfg.algo, cfg.env, cfg.hyperparams)
-    check_algo_keys(cfg.algo, hp, cfg.hyperparams or f"{cfg.algo}.yml")
-    timesteps = int(cfg.timesteps if cfg.timesteps is not None else hp.get("n_timesteps", 1e6))
+    hp = cfg.resolved_hyperparams()
+    timesteps = int(cfg.timesteps if cfg.timesteps is not None else hp["n_timesteps"])
     n_envs = int(cfg.n_envs if cfg.n_envs is not None else hp.get("n_envs", 1))
-    normalize = cfg.normalize if cfg.normalize is not None else hp.get("normalize", False)
-    norm_kwargs = normalize if isinstance(normalize, dict) else {}
-    normalize = bool(normalize)
+    normalize, norm_kwargs = normalize_settings(hp)
+    if cfg.normalize is not None:
+        normalize = cfg.normalize
+    if hp.get("env_wrapper") and cfg.vec_backend != "none":
+        raise ValueError(
+            f"env_wrapper needs vec_backend='none' (the batched {cfg.vec_backend!r} vector env "
+            "has no per-world gymnasium env to wrap)"
+        )
 
     run_dir = run_dir_for(cfg)
     _check_run_dir(run_dir, cfg)
@@ -364,12 +398,13 @@ def _train_in(
     interrupted = completed = False
     _SignalState.received = None
     try:
+        env_kwargs = cfg.resolved_env_kwargs(hp)
+        wrap = {
+            "wrappers": wrapper_specs(hp.get("env_wrapper")),
+            "monitor_kwargs": as_mapping(hp.get("monitor_kwargs") or {}, "monitor_kwargs"),
+        }
         venv = make_vec_env(
-            cfg.env,
-            n_envs,
-            cfg.seed,
-            cfg.env_kwargs,
-            vec_backend=cfg.vec_backend,
+            cfg.env, n_envs, cfg.seed, env_kwargs, vec_backend=cfg.vec_backend, **wrap
         )
         if normalize:
             venv = (
@@ -400,7 +435,7 @@ def _train_in(
         if cfg.save_freq > 0:
             callbacks.append(AtomicCheckpointCallback(cfg.save_freq, run_dir, cfg.algo))
         if cfg.eval_freq > 0:
-            eval_env = make_vec_env(cfg.env, 1, cfg.seed + 10_000, cfg.env_kwargs)
+            eval_env = make_vec_env(cfg.env, 1, cfg.seed + 10_000, env_kwargs, **wrap)
             if normalize:
                 eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
             callbacks.append(
