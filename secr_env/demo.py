@@ -8,7 +8,7 @@ import json
 import time
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -31,6 +31,9 @@ from secr_env.policies.scripted import (
     ScriptedPolicy,
     UncurlPolicy,
 )
+
+if TYPE_CHECKING:
+    from secr_env.envs.base import RollingDiskEnv
 
 DEMOS = ("curl", "uncurl", "contract-bend", "grasp")
 POLICY_KINDS = ("scripted", "trained")
@@ -84,7 +87,7 @@ def make_demo(
 
 
 def _success(demo: str, env: gym.Env, info: dict[str, Any], total_bend_deg: float) -> bool:
-    p = env.unwrapped.params
+    p = cast("RollingDiskEnv", env.unwrapped).params
     if demo == "grasp":
         return bool(info["is_success"])
     if demo == "curl":
@@ -146,7 +149,7 @@ def run_demo(
         env_kwargs=actor.metadata.get("env_kwargs") if actor is not None else None,
     )
     runner: Policy = actor if actor is not None else script
-    u = env.unwrapped
+    u = cast("RollingDiskEnv", env.unwrapped)
     t0 = time.perf_counter()
     with contextlib.ExitStack() as stack:
         stack.callback(env.close)

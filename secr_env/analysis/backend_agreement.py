@@ -15,7 +15,7 @@ Used by the Warp tests (``tests/test_vector.py``) and ``benchmarks/bench_warp_ag
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -24,6 +24,9 @@ from secr_env._checks import check_int
 from secr_env.envs.grasp import GraspEnv
 from secr_env.policies.scripted import GraspPolicy
 from secr_env.vector import BatchedVectorEnv
+
+if TYPE_CHECKING:
+    from secr_env.envs.base import RollingDiskEnv
 
 
 @dataclass(frozen=True)
@@ -88,7 +91,7 @@ class AgreementReport:
 def _copy_episode_state(src: gym.Env, vec: BatchedVectorEnv, i: int) -> None:
     """Make world ``i`` of ``vec`` continue ``src``'s episode: physics, set-points, task and
     step counter (which lives in ``src``'s TimeLimit)."""
-    state = src.unwrapped.get_episode_state()
+    state = cast("RollingDiskEnv", src.unwrapped).get_episode_state()
     vec.set_world_state(i, state | {"elapsed_steps": src.get_wrapper_attr("_elapsed_steps")})
 
 
@@ -128,7 +131,8 @@ def measure_agreement(
     check_int("num_envs", num_envs, 1)
     check_int("start_step", start_step, 0)
     check_int("end_step", end_step, start_step + 1)
-    creator = gym.envs.registration.load_env_creator(gym.spec(env_id).entry_point)
+    # entry_point may also be a callable (or None): load_env_creator then raises, as before.
+    creator = gym.envs.registration.load_env_creator(cast(str, gym.spec(env_id).entry_point))
     if not (isinstance(creator, type) and issubclass(creator, GraspEnv)):
         raise ValueError(f"invalid env_id={env_id!r}: allowed a grasp environment id")
     if env_kwargs.get("object", "random") == "random":
@@ -142,12 +146,17 @@ def measure_agreement(
         for i, r in enumerate(refs):
             r.reset(seed=seed + i)
         vec.reset(seed=seed)
-        variant = refs[0].unwrapped.params.family
-        policies = [GraspPolicy.for_object(r.unwrapped.active, variant) for r in refs]
+        variant = cast(GraspEnv, refs[0].unwrapped).params.family
+        policies = [
+            GraspPolicy.for_object(cast(GraspEnv, r.unwrapped).active, variant) for r in refs
+        ]
         ended = False
         for t in range(end_step):
             acts = np.stack(
-                [p.action_at(r.unwrapped.data.time) for p, r in zip(policies, refs, strict=True)]
+                [
+                    p.action_at(cast(GraspEnv, r.unwrapped).data.time)
+                    for p, r in zip(policies, refs, strict=True)
+                ]
             ).astype(np.float32)
             if t < start_step:
                 for r, a in zip(refs, acts, strict=True):
@@ -164,7 +173,11 @@ def measure_agreement(
                         i,
                         int(info["contacts"]),
                         int(info_b["contacts"][i]),
-                        float(np.abs(r.unwrapped.data.qpos - vec.sync_world(i).data.qpos).max()),
+                        float(
+                            np.abs(
+                                cast(GraspEnv, r.unwrapped).data.qpos - vec.sync_world(i).data.qpos
+                            ).max()
+                        ),
                         float(np.abs(info["tip_pos"] - info_b["tip_pos"][i]).max()),
                         float(np.abs(info["object_pos"] - info_b["object_pos"][i]).max()),
                         abs(float(rew) - float(rew_b[i])),

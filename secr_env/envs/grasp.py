@@ -75,6 +75,8 @@ class GraspEnv(RollingDiskEnv):
     object is lost after release; truncated by the time limit or on divergence.
     """
 
+    task: GraspTask  # made by _make_task
+
     def __init__(
         self,
         variant: str = "secr",

@@ -39,6 +39,8 @@ class BendEnv(RollingDiskEnv):
     4 s) or on simulation divergence (``info["sim_unstable"]``).
     """
 
+    task: BendTask  # made by _make_task
+
     def __init__(
         self,
         variant: str = "secr",
@@ -78,6 +80,8 @@ class ContractEnv(RollingDiskEnv):
     the bending servo at rest, half also bent). Success: length within 1 mm of the target.
     Truncated after 150 steps (3 s) or on divergence.
     """
+
+    task: ContractTask  # made by _make_task
 
     def __init__(
         self,

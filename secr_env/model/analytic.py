@@ -18,6 +18,8 @@ Conventions shared with the MuJoCo generator (``secr_env.model.generator``):
 
 from __future__ import annotations
 
+from typing import TypedDict, Unpack
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -216,11 +218,21 @@ def tendon_length(
     return float(np.linalg.norm(seg, axis=1).sum())
 
 
+class _TendonOptions(TypedDict, total=False):
+    """The keyword arguments of :func:`tendon_length`."""
+
+    azimuth: float
+    plane_azimuth: float
+    first: int
+    last: int | None
+    distances: ArrayLike | None
+
+
 def tendon_length_change(
     radii: ArrayLike,
     offsets: ArrayLike,
     theta: ArrayLike,
-    **kwargs: object,
+    **kwargs: Unpack[_TendonOptions],
 ) -> float:
     """Tendon length at rolling angles ``theta`` minus its straight length, m (negative = pull).
 

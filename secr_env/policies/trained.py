@@ -16,18 +16,18 @@ from __future__ import annotations
 import json
 import os
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 # Env id -> policy file inside ``secr_env/policies/data``.
 SHIPPED: dict[str, str] = {"SECR-Grasp-v0": "SECR-Grasp-v0_ppo.npz"}
 
-_ACTIVATIONS = {
+_ACTIVATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "tanh": np.tanh,
     "relu": lambda x: np.maximum(x, 0.0),
     "identity": lambda x: x,
@@ -154,7 +154,7 @@ class MlpActor:
         from secr_env._io import atomic_path
 
         with atomic_path(path) as tmp, open(tmp, "wb") as f:
-            np.savez_compressed(f, **self.arrays())
+            np.savez_compressed(f, **cast("dict[str, Any]", self.arrays()))
         return Path(path)
 
     def with_metadata(self, **entries: Any) -> MlpActor:

@@ -285,6 +285,9 @@ class GraspTask(Task):
         "release_pos",
     )
     SCENE_FIELDS = ("eq_active", "mocap_pos")
+    # Each object's contact sensor addresses; None where the scene has no contact sensors.
+    _sensor_robot: np.ndarray | None
+    _sensor_any: np.ndarray | None
 
     def __init__(
         self,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
@@ -107,7 +107,7 @@ class SuccessEvalCallback(_EveryNSteps):
         for k, v in saved.items():
             self.history[k] = [x.tolist() if isinstance(x, np.ndarray) else x for x in v[keep]]
 
-    def evaluate_now(self) -> dict[str, float]:
+    def evaluate_now(self) -> dict[str, Any]:
         if isinstance(self.eval_env, VecNormalize) or self.model.get_vec_normalize_env():
             sync_envs_normalization(self.training_env, self.eval_env)
         successes: list[bool] = []
@@ -117,14 +117,17 @@ class SuccessEvalCallback(_EveryNSteps):
                 successes.append(bool(locals_["info"].get("is_success", False)))
 
         self.eval_env.seed(self.eval_seed)
-        returns, lengths = evaluate_policy(
-            self.model,
-            self.eval_env,
-            n_eval_episodes=self.n_eval_episodes,
-            deterministic=self.deterministic,
-            return_episode_rewards=True,
-            callback=on_step,
-            warn=False,
+        returns, lengths = cast(
+            "tuple[list[float], list[int]]",  # the per-episode lists (return_episode_rewards)
+            evaluate_policy(
+                self.model,
+                self.eval_env,
+                n_eval_episodes=self.n_eval_episodes,
+                deterministic=self.deterministic,
+                return_episode_rewards=True,
+                callback=on_step,
+                warn=False,
+            ),
         )
         rate = float(np.mean(successes)) if successes else 0.0
         return {
@@ -145,7 +148,7 @@ class SuccessEvalCallback(_EveryNSteps):
         h["ep_lengths"].append(r["lengths"])
         h["successes"].append(r["successes"])
         with atomic_path(self.log_path / "evaluations.npz") as tmp:
-            np.savez(tmp, **{k: np.asarray(v) for k, v in h.items()})
+            np.savez(tmp, **cast("dict[str, Any]", {k: np.asarray(v) for k, v in h.items()}))
         self.logger.record("eval/success_rate", r["success_rate"])
         self.logger.record("eval/mean_reward", r["mean_reward"])
         if self.verbose:

@@ -9,11 +9,14 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from secr_env._io import atomic_path
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
 
 ALGO_CLASSES = {"ppo": "PPO", "sac": "SAC", "td3": "TD3"}
 
@@ -120,7 +123,7 @@ class NormalizationStats:
             raise ValueError(f"invalid path={str(path)!r}: allowed a path ending in .npz")
         fields = (*_STATS_FIELDS, "num_timesteps")
         with atomic_path(path) as tmp, open(tmp, "wb") as f:
-            np.savez(f, **{k: np.asarray(getattr(self, k)) for k in fields})
+            np.savez(f, **cast("dict[str, Any]", {k: np.asarray(getattr(self, k)) for k in fields}))
         return path
 
     @classmethod
@@ -144,7 +147,7 @@ class NormalizationStats:
                 raise ValueError(f"{path} is not a valid normalisation statistics file: {k}")
         if values["obs_mean"].shape != values["obs_var"].shape:
             raise ValueError(f"{path} is not a valid normalisation statistics file: obs shapes")
-        scalars = {
+        scalars: dict[str, Any] = {
             k: (bool(v) if k.startswith("norm_") else float(v))
             for k, v in values.items()
             if _STATS_FIELDS[k] == 0
@@ -170,14 +173,17 @@ class NormalizationStats:
             gamma=self.gamma,
             epsilon=self.epsilon,
         )
-        if vn.obs_rms.mean.shape != self.obs_mean.shape:
+        obs_rms = cast("RunningMeanStd", vn.obs_rms)  # a Box space's (not a Dict space's)
+        if obs_rms.mean.shape != self.obs_mean.shape:
             raise ValueError(
                 f"normalisation statistics of shape {self.obs_mean.shape} for observations of "
-                f"shape {vn.obs_rms.mean.shape}"
+                f"shape {obs_rms.mean.shape}"
             )
-        vn.obs_rms.mean, vn.obs_rms.var = self.obs_mean.copy(), self.obs_var.copy()
-        vn.obs_rms.count = self.obs_count
-        vn.ret_rms.mean, vn.ret_rms.var = np.float64(self.ret_mean), np.float64(self.ret_var)
+        obs_rms.mean, obs_rms.var = self.obs_mean.copy(), self.obs_var.copy()
+        obs_rms.count = self.obs_count
+        # SB3 infers ndarray for RunningMeanStd.mean/var; shape () statistics hold float64
+        # scalars (as SB3's own update_from_moments stores them).
+        vn.ret_rms.mean, vn.ret_rms.var = np.float64(self.ret_mean), np.float64(self.ret_var)  # type: ignore[assignment]
         vn.ret_rms.count = self.ret_count
         return vn
 

@@ -4,7 +4,12 @@ from __future__ import annotations
 
 import multiprocessing
 import signal
-from typing import Any
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import VecEnv
 
 INFO_KEYWORDS = ("is_success",)
 #: ``--vec-backend`` choices: ``none`` = one process per env (SubprocVecEnv / DummyVecEnv);
@@ -93,9 +98,9 @@ def make_vec_env(
             **kwargs,
         )
         keywords = (monitor_kwargs or {}).get("info_keywords", INFO_KEYWORDS)
-        venv = VecMonitor(SB3BatchedVecEnv(batched), info_keywords=tuple(keywords))
+        venv: VecEnv = VecMonitor(SB3BatchedVecEnv(batched), info_keywords=tuple(keywords))
     else:
-        fns = [
+        fns: list[Callable[[], gym.Env]] = [
             EnvFactory(env_id, env_kwargs, wrappers, monitor_kwargs, **make_kw)
             for _ in range(n_envs)
         ]

@@ -18,7 +18,7 @@ warm start + PPO", never as RL from scratch.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -26,6 +26,9 @@ from secr_env._checks import check_int
 from secr_env.policies.base import NoisyPolicy
 from secr_env.policies.rollout import Transition, make_env, run_episode
 from secr_env.policies.scripted import TunedGraspPolicy
+
+if TYPE_CHECKING:
+    import torch
 
 _VAR_FLOOR = 1e-6
 
@@ -178,5 +181,9 @@ def _actor_action(model: Any, obs: Any) -> Any:
     from stable_baselines3 import PPO
 
     if isinstance(model, PPO):
-        return model.policy.get_distribution(obs).distribution.mean
+        # A Box action space: one torch distribution (a list only for MultiCategorical).
+        dist = cast(
+            "torch.distributions.Distribution", model.policy.get_distribution(obs).distribution
+        )
+        return dist.mean
     return model.policy.actor(obs, deterministic=True)

@@ -13,7 +13,7 @@ import signal
 import sys
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 from secr_env._checks import check_choice, check_int
 from secr_env._io import check_output_dir, write_text_atomic
@@ -28,6 +28,10 @@ from secr_env.training.hyperparams import (
     normalize_settings,
     wrapper_specs,
 )
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.logger import KVWriter
 
 #: Exit codes: 0 finished; 130 interrupted by SIGINT (or KeyboardInterrupt); 143 by SIGTERM.
 EXIT_SIGINT = 128 + signal.SIGINT
@@ -296,7 +300,7 @@ def install_signal_handlers() -> dict[int, Any]:
         _SignalState.received = signum
         raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
 
-    previous = {}
+    previous: dict[int, Any] = {}
     for sig in (signal.SIGINT, signal.SIGTERM):
         previous[sig] = signal.signal(sig, handler)
     return previous
@@ -399,7 +403,7 @@ def _train_in(
     _SignalState.received = None
     try:
         env_kwargs = cfg.resolved_env_kwargs(hp)
-        wrap = {
+        wrap: dict[str, Any] = {
             "wrappers": wrapper_specs(hp.get("env_wrapper")),
             "monitor_kwargs": as_mapping(hp.get("monitor_kwargs") or {}, "monitor_kwargs"),
         }
@@ -419,7 +423,8 @@ def _train_in(
             model.set_random_seed(cfg.seed)
         else:
             cls = algo_class(cfg.algo)
-            kwargs = algo_kwargs(cfg.algo, hp, int(np.prod(venv.action_space.shape)))
+            act_shape = cast("tuple[int, ...]", venv.action_space.shape)  # a Box's
+            kwargs = algo_kwargs(cfg.algo, hp, int(np.prod(act_shape)))
             model = cls(
                 hp.get("policy", "MlpPolicy"),
                 venv,
@@ -431,7 +436,7 @@ def _train_in(
             )
             if cfg.pretrain_episodes > 0:
                 _warm_start(model, cfg, run_dir)
-        callbacks = []
+        callbacks: list[BaseCallback] = []
         if cfg.save_freq > 0:
             callbacks.append(AtomicCheckpointCallback(cfg.save_freq, run_dir, cfg.algo))
         if cfg.eval_freq > 0:
@@ -476,7 +481,7 @@ def _train_in(
             # SB3's default logger makes an empty SB3-<date> directory in /tmp per run.
             from stable_baselines3.common.logger import HumanOutputFormat, Logger
 
-            formats = [HumanOutputFormat(sys.stdout)] if cfg.verbose else []
+            formats: list[KVWriter] = [HumanOutputFormat(sys.stdout)] if cfg.verbose else []
             model.set_logger(Logger(folder=None, output_formats=formats))
         model.learn(
             total_timesteps=timesteps,
@@ -491,7 +496,9 @@ def _train_in(
         interrupted = True
     finally:
         # A second signal while saving must not leave a half-written file: ignore them now.
-        old = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
+        old: dict[int, Any] = {
+            s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)
+        }
         try:
             if model is not None and (interrupted or completed):
                 name = "interrupted_model.zip" if interrupted else "final_model.zip"

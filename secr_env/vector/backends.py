@@ -64,7 +64,7 @@ class PhysicsBackend:
     #: ``MjData``, so that the step can be re-run serially in C MuJoCo.
     exact_fallback = False
 
-    def models_changed(self, ids: Sequence[int]) -> None:
+    def models_changed(self, ids: Sequence[int] | np.ndarray) -> None:
         """Worlds ``ids`` were reset or edited (model or state): the next step reads them
         from their ``MjModel`` and ``MjData``."""
 
@@ -90,7 +90,7 @@ class PhysicsBackend:
         with :attr:`exact_fallback`); the next step reads the world from it again."""
         raise NotImplementedError(f"backend {self.name!r} cannot restore a world")
 
-    def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
+    def upload(self, ids: Sequence[int] | np.ndarray, names: Sequence[str]) -> None:
         """Take fields ``names`` of worlds ``ids`` from their ``MjData`` (the task changed
         them, e.g. opened the support's clamp)."""
 
@@ -132,13 +132,13 @@ class CpuBackend(PhysicsBackend):
         self._binds = {name: self._batch.bind(name) for name in _BOUND_FIELDS}
         self._before: tuple[np.ndarray, np.ndarray] | None = None
 
-    def models_changed(self, ids: Sequence[int]) -> None:
+    def models_changed(self, ids: Sequence[int] | np.ndarray) -> None:
         # The batch reads the caller models but must be told again after one was edited.
         if len(ids):
             self._models_dirty = True
             self._dirty[np.asarray(ids, dtype=int)] = True
 
-    def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
+    def upload(self, ids: Sequence[int] | np.ndarray, names: Sequence[str]) -> None:
         rows = np.asarray(ids, dtype=int)
         for name in names:
             view = self._batch.bind(name)
@@ -202,6 +202,8 @@ class CpuBackend(PhysicsBackend):
 class _HostArray:
     """A device array, copied to the host on first use and then reused."""
 
+    _host: np.ndarray | None
+
     def __init__(self, array: Any) -> None:
         self._array, self._host = array, None
         self.shape, self.dtype = array.shape, array.dtype
@@ -218,6 +220,8 @@ class _HostView:
     ``mujoco_warp.get_data_into`` reads every array of all worlds to extract one world; through
     this view each array crosses to the host once per step instead of once per world.
     """
+
+    _cache: dict[str, Any]
 
     def __init__(self, obj: Any, array_type: type) -> None:
         self._obj, self._array_type, self._cache = obj, array_type, {}
@@ -372,12 +376,12 @@ class WarpBackend(PhysicsBackend):
         for _ in range(self.frame_skip):
             self.mjw.step(self._m, self._d)
 
-    def models_changed(self, ids: Sequence[int]) -> None:
+    def models_changed(self, ids: Sequence[int] | np.ndarray) -> None:
         if len(ids):
             self._upload_models()
             self._dirty[np.asarray(ids, dtype=int)] = True
 
-    def upload(self, ids: Sequence[int], names: Sequence[str]) -> None:
+    def upload(self, ids: Sequence[int] | np.ndarray, names: Sequence[str]) -> None:
         with self.wp.ScopedDevice(self.device):
             for name in names:
                 self._gather(name, np.asarray(ids, dtype=int))
@@ -494,4 +498,4 @@ def make_backend(name: str, sims: Sequence[Simulation], **options: Any) -> Physi
         raise ValueError(
             f"invalid backend option(s) {bad} for backend={name!r}: allowed {sorted(allowed)}"
         )
-    return cls(sims, **options)  # type: ignore[call-arg]
+    return cls(sims, **options)

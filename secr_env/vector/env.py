@@ -17,7 +17,7 @@ from its state before the step, so divergence handling is exact too.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NoReturn, cast
 
 import gymnasium as gym
 import numpy as np
@@ -67,6 +67,10 @@ class BatchedVectorEnv(SyncVectorEnv):
             batched env does not render; render a single env instead).
         NotImplementedError: a feature the backend cannot simulate, named in the message.
     """
+
+    # The single environment's spaces (RollingDiskEnv's): boxes.
+    single_action_space: gym.spaces.Box
+    single_observation_space: gym.spaces.Box
 
     def __init__(
         self,
@@ -320,7 +324,7 @@ class BatchedVectorEnv(SyncVectorEnv):
         self._autoreset_envs[i] = False
         self.backend.models_changed([i])
 
-    def render(self) -> None:
+    def render(self) -> NoReturn:
         raise NotImplementedError(
             "render is not supported by the batched vector env; render a single env"
         )
@@ -356,7 +360,8 @@ def _is_grasp_entry_point(env_id: str) -> bool:
     """Whether ``env_id``'s registered entry point is a GraspEnv class (a factory function's
     grasp env then reads the contact lists instead of sensors: correct, slower)."""
     try:
-        creator = gym.envs.registration.load_env_creator(gym.spec(env_id).entry_point)
+        # entry_point may also be a callable (or None): load_env_creator then raises, as before.
+        creator = gym.envs.registration.load_env_creator(cast(str, gym.spec(env_id).entry_point))
     except gym.error.Error:
         return False  # gym.make raises its own, clearer error
     return isinstance(creator, type) and issubclass(creator, GraspEnv)

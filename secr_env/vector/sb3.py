@@ -82,8 +82,8 @@ class SB3BatchedVecEnv(VecEnv):
         for i in range(self.num_envs):
             infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
         if dones.any():
-            for i in np.flatnonzero(dones):
-                infos[i]["terminal_observation"] = obs[i].copy()
+            for j in np.flatnonzero(dones):
+                infos[j]["terminal_observation"] = obs[j].copy()
             new_obs, reset_info = self.venv.reset(options={"reset_mask": dones.copy()})
             obs = obs.copy()
             obs[dones] = new_obs[dones]
