@@ -249,6 +249,10 @@ def build_parser() -> ArgumentParser:
     add_train_parser(sub)
     add_evaluate_parser(sub)
     add_export_parser(sub)
+
+    from secr_env.studies.cli import add_sweep_parser
+
+    add_sweep_parser(sub)
     return parser
 
 

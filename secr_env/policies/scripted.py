@@ -9,6 +9,7 @@ time from ``info["time"]`` (the environments put it there at reset and at every 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -196,6 +197,85 @@ class ClosedLoopGraspPolicy(TunedGraspPolicy):
         bend = float(super().act(obs, info)[0])  # the tuned grasp's bend command
         d = min(max(float(info["object_pos"][1]) / self.steer_m, -1.0), 1.0)
         # -1 is a servo at rest: the servo on the object's side pulls by |d| of its travel.
+        return _command(bend, REST + max(-d, 0.0), REST + max(d, 0.0))
+
+
+class ContactWrapPolicy:
+    """A wrap closed on contact, for an object of any size: no per-object tuning.
+
+    The bending command rises from rest at ``rate_per_s`` (normalised units per second) until
+    the arm wraps the object -- ``info["wrap_angle"] >= wrap_rad`` with at least
+    ``min_contacts`` robot-object contacts -- then stops rising and adds ``squeeze`` (the
+    same units) over the next ``squeeze_s``; the command never exceeds full pull and is held
+    through the release and the hold phase. If the arm never wraps, it ends at full pull. The
+    contraction servos steer across the bending plane as in :class:`ClosedLoopGraspPolicy`.
+
+    The defaults were chosen once, on SECR cylinders of 0.33-1.67x the nominal radius (of
+    three settings tried, the one that held all five); they are not tuned per object or robot.
+
+    Stateful (the level at which the wrap closed): :meth:`reset` clears it, and
+    :func:`~secr_env.policies.run_episode` calls it at every reset.
+
+    Args:
+        rate_per_s: rise of the bending command (normalised units per s, > 0).
+        wrap_rad: wrap angle (rad, in (0, 2 pi]) that closes the wrap.
+        min_contacts: robot-object contacts (>= 1) that close the wrap.
+        squeeze: command added once the wrap closed (>= 0).
+        squeeze_s: time (s, >= 0) over which the squeeze is added.
+        steer_m: object offset across the plane (m, > 0) that commands one contraction servo's
+            full travel.
+    """
+
+    def __init__(
+        self,
+        rate_per_s: float = 0.8,
+        wrap_rad: float = 1.0,
+        min_contacts: int = 2,
+        squeeze: float = 0.0,
+        squeeze_s: float = 0.5,
+        steer_m: float = 0.008,
+    ) -> None:
+        def number(name: str, v: Any) -> float:
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise ValueError(f"invalid {name}={v!r}: allowed a finite number")
+            return float(v)
+
+        for name, v, ok, allowed in (
+            ("rate_per_s", rate_per_s, lambda x: x > 0, "> 0"),
+            ("wrap_rad", wrap_rad, lambda x: 0 < x <= 2 * math.pi, "in (0, 2 pi]"),
+            ("squeeze", squeeze, lambda x: 0 <= x <= 2, "in [0, 2]"),
+            ("squeeze_s", squeeze_s, lambda x: x >= 0, ">= 0"),
+            ("steer_m", steer_m, lambda x: 0 < x < 1, "in (0, 1) m"),
+        ):
+            if not ok(number(name, v)):
+                raise ValueError(f"invalid {name}={v!r}: allowed a number {allowed}")
+        if isinstance(min_contacts, bool) or not isinstance(min_contacts, int) or min_contacts < 1:
+            raise ValueError(f"invalid min_contacts={min_contacts!r}: allowed an integer >= 1")
+        self.rate_per_s = float(rate_per_s)
+        self.wrap_rad = float(wrap_rad)
+        self.min_contacts = int(min_contacts)
+        self.squeeze = float(squeeze)
+        self.squeeze_s = float(squeeze_s)
+        self.steer_m = float(steer_m)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the closed wrap (call at every episode start)."""
+        self.closed_at: tuple[float, float] | None = None  # (time s, bend level) of the close
+
+    def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
+        """The action (float32, shape (3,)) for the step's ``info``: reads ``time`` (s),
+        ``wrap_angle`` (rad), ``contacts`` and ``object_pos`` (m)."""
+        t = float(info["time"])
+        if self.closed_at is None:
+            bend = min(REST + self.rate_per_s * t, 1.0)
+            wrapped = float(info["wrap_angle"]) >= self.wrap_rad
+            if wrapped and int(info["contacts"]) >= self.min_contacts:
+                self.closed_at = (t, bend)
+        if self.closed_at is not None:
+            t0, level = self.closed_at
+            bend = min(_ramp(t, t0, self.squeeze_s, level, level + self.squeeze), 1.0)
+        d = min(max(float(info["object_pos"][1]) / self.steer_m, -1.0), 1.0)
         return _command(bend, REST + max(-d, 0.0), REST + max(d, 0.0))
 
 

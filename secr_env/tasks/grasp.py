@@ -208,6 +208,22 @@ def release_support(data: mujoco.MjData, objects: dict[str, ObjectHandles]) -> N
     data.mocap_pos[0] = [0.0, 0.0, _PARK_Z_M]
 
 
+#: ``size_scale`` and ``mass_scale`` reset options: allowed ranges (multiples of nominal).
+SIZE_SCALE_LIMITS = (0.1, 5.0)
+MASS_SCALE_LIMITS = (0.01, 1000.0)
+
+
+def world_half_extents(model: mujoco.MjModel, h: ObjectHandles) -> np.ndarray:
+    """Half extents (m, shape (3,)) of the nominal object's bounding box along world x, y, z
+    at its start orientation (the body-frame box rotated by the body's quaternion)."""
+    kind_half = h.base_size[:3]
+    if int(model.geom_type[h.geom]) == mujoco.mjtGeom.mjGEOM_CYLINDER:  # (radius, half length)
+        kind_half = np.array([h.base_size[0], h.base_size[0], h.base_size[1]])
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, h.quat)
+    return np.abs(rot.reshape(3, 3)) @ kind_half
+
+
 def object_half_extents(model: mujoco.MjModel, h: ObjectHandles) -> np.ndarray:
     """Half extents of the object's bounding box in its body frame, m, shape (3,)."""
     return model.geom_aabb[h.geom, 3:].copy()
@@ -353,17 +369,26 @@ class GraspTask(Task):
         return grasp_layout(self.observation_mode)
 
     # --- reset -----------------------------------------------------------------------------
-    RESET_OPTIONS = ("object", "object_offset_m")
+    RESET_OPTIONS = ("object", "object_offset_m", "size_scale", "mass_scale")
 
     def check_reset_options(self, options: dict[str, Any] | None) -> None:
         """As :meth:`Task.check_reset_options`; also the values: ``object`` one of
-        :data:`OBJECTS`, ``object_offset_m`` three finite numbers of at most 0.05 m."""
+        :data:`OBJECTS`, ``object_offset_m`` three finite numbers of at most 0.05 m,
+        ``size_scale`` in :data:`SIZE_SCALE_LIMITS`, ``mass_scale`` in
+        :data:`MASS_SCALE_LIMITS`."""
         super().check_reset_options(options)
         options = options or {}
         if "object" in options and options["object"] not in OBJECTS:
             raise ValueError(
                 f"invalid reset option object={options['object']!r}: allowed one of {list(OBJECTS)}"
             )
+        for key, (lo, hi) in (("size_scale", SIZE_SCALE_LIMITS), ("mass_scale", MASS_SCALE_LIMITS)):
+            if key in options:
+                v = options[key]
+                if isinstance(v, bool) or not isinstance(v, int | float) or not lo <= v <= hi:
+                    raise ValueError(
+                        f"invalid reset option {key}={v!r}: allowed a number in [{lo}, {hi}]"
+                    )
         if "object_offset_m" in options:
             off = np.asarray(options["object_offset_m"], dtype=float)
             if off.shape != (3,) or not np.all(np.isfinite(off)) or np.abs(off).max() > 0.05:
@@ -383,9 +408,15 @@ class GraspTask(Task):
         """Draw world ``i``'s object, its pose, size and mass from ``rng``, and set it up in
         the world's ``model`` and ``data``.
 
-        ``options``: ``object`` (this episode's object instead of the task's choice) and
+        ``options``: ``object`` (this episode's object instead of the task's choice),
         ``object_offset_m`` (x, y, z in m, world frame: added to the object's nominal pose
-        before the randomisation).
+        before the randomisation), ``size_scale`` and ``mass_scale`` (this episode's size and
+        mass as multiples of the nominal ones, instead of the randomised draws; the position
+        noise still applies). A ``size_scale`` other than 1 also moves the nominal pose by
+        ``(s - 1)`` half extents away from the arm (+x) and down (-z), so that the object's
+        face towards the arm and its top stay where the nominal object has them (a size study
+        then varies the size, not the arm's reach). The mouse is a mesh: its ``size_scale``
+        must be 1 (ValueError).
         """
         super().reset_world(i, model, data, rng, options)
         options = options or {}
@@ -399,6 +430,17 @@ class GraspTask(Task):
             pos = pos + rng.uniform(-1.0, 1.0, 3) * POS_NOISE_M
             size_scale = float(rng.uniform(*SIZE_RANGE))
             mass_scale = float(rng.uniform(*MASS_RANGE))
+        if "size_scale" in options:
+            size_scale = float(options["size_scale"])
+            if active == "mouse" and size_scale != 1.0:
+                raise ValueError(
+                    "invalid reset option size_scale for the mouse: a mesh keeps its size "
+                    "(allowed 1)"
+                )
+            half = world_half_extents(model, self.objects[active])
+            pos = pos + (size_scale - 1.0) * np.array([half[0], 0.0, -half[2]])
+        if "mass_scale" in options:
+            mass_scale = float(options["mass_scale"])
         configure_objects(model, data, self.objects, active, pos, size_scale, mass_scale)
         self.active[i] = OBJECTS.index(active)
         self.start_pos[i] = pos
