@@ -7,6 +7,7 @@ shipped hyper-parameter file and writes what it promises, not what it learns.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -14,7 +15,10 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("rl_zoo3")
+# Not imported here: importing rl_zoo3 patches gymnasium's TimeLimit for the whole process
+# (rl_zoo3.gym_patches), which would change the info dicts of other tests in this worker.
+if importlib.util.find_spec("rl_zoo3") is None:
+    pytest.skip("rl-zoo3 is not installed", allow_module_level=True)
 yaml = pytest.importorskip("yaml")
 
 ENV = "SECRPlanar-Bend-v0"
