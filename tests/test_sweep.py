@@ -195,3 +195,14 @@ def test_contact_wrap_policy_rejects_bad_arguments(kwargs, message):
 
     with pytest.raises(ValueError, match=message):
         ContactWrapPolicy(**kwargs)
+
+
+def test_grasp_cell_reports_the_drawn_factors_and_applies_object_mass():
+    from secr_env.studies.cells import grasp_cell
+
+    dr = {"object_mass": [1.5, 2.0], "friction": [0.8, 0.9]}
+    out = grasp_cell({"seed": 4, "object": "box", "domain_randomization": dr})
+    assert 1.5 <= out["factor_object_mass"] <= 2.0 and 0.8 <= out["factor_friction"] <= 0.9
+    assert out["object_mass_kg"] == pytest.approx(0.040 * out["factor_object_mass"])
+    with pytest.raises(ValueError, match="not both"):
+        grasp_cell({"seed": 4, "object": "box", "mass_scale": 2.0, "domain_randomization": dr})

@@ -19,6 +19,7 @@ from gymnasium import spaces
 
 from secr_env._checks import check_int, check_real
 from secr_env.model.params import RobotParams, preset
+from secr_env.sim.randomization import ROBOT_FACTORS, DomainRandomizer, check_ranges
 from secr_env.sim.simulation import SceneHook, Simulation, frame_skip_for
 from secr_env.sim.state import BatchState
 from secr_env.tasks.base import Task
@@ -55,9 +56,16 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             (``docs/history.md`` compares the two on the grasps). Use False with the
             ``warp`` vector backend, which agrees with C MuJoCo in contact only then
             (:class:`~secr_env.vector.backends.WarpBackend`).
+        domain_randomization: per-episode factors on physical constants, ``{key: (low,
+            high)}`` with keys of :attr:`DOMAIN_RANDOMIZATION_KEYS` (meanings:
+            :mod:`secr_env.sim.randomization`); drawn at every reset from the environment's
+            generator (so the same seed draws the same factors), reported in the reset
+            ``info["domain_randomization"]`` and in :attr:`domain_factors`. None (default): off.
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 50}
+    #: Keys of ``domain_randomization`` this environment draws (:mod:`secr_env.sim.randomization`).
+    DOMAIN_RANDOMIZATION_KEYS: tuple[str, ...] = ROBOT_FACTORS
 
     def __init__(
         self,
@@ -72,6 +80,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         scene: str = "scene.xml",
         control_dt_s: float = 0.02,
         multiccd: bool = True,
+        domain_randomization: dict[str, Any] | None = None,
     ) -> None:
         if robot is not None and not isinstance(robot, dict):
             raise ValueError(f"invalid robot={robot!r}: allowed a dict of RobotParams fields")
@@ -85,7 +94,9 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             "height": height,
             "camera_name": camera_name,
             "multiccd": multiccd,
+            "domain_randomization": domain_randomization,
         }
+        self._dr_ranges = check_ranges(domain_randomization, self.DOMAIN_RANDOMIZATION_KEYS)
         if not isinstance(multiccd, (bool, np.bool_)):
             raise ValueError(f"invalid multiccd={multiccd!r}: allowed True or False")
         check_int("width", width, 1)
@@ -106,6 +117,13 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
         self.data = self.sim.data
         self.idx = self.sim.idx
+        self._randomizer = (
+            DomainRandomizer(self.model, self.params.n_joints, self.params.n_disks, self._dr_ranges)
+            if self._dr_ranges
+            else None
+        )
+        #: This episode's domain-randomisation factors (empty when it is off).
+        self.domain_factors: dict[str, float] = {}
         if camera_name not in [self.model.camera(i).name for i in range(self.model.ncam)]:
             raise ValueError(
                 f"invalid camera_name={camera_name!r}: allowed "
@@ -164,10 +182,25 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self.task.check_reset_options(options)
         super().reset(seed=seed)
         self.sim.reset()
+        if self._randomizer is not None:
+            self.domain_factors = {
+                k: float(self.np_random.uniform(*self._dr_ranges[k]))
+                for k in sorted(self._dr_ranges)
+            }
+            self._randomizer.apply(self.domain_factors)
+            options = self._randomized_options(options)
         self.task.reset_world(0, self.model, self.data, self.np_random, options)
         mujoco.mj_forward(self.model, self.data)
         obs, info = self.task.observe(_WORLD0, self._state(), self.sim.setpoint_rad[None])
-        return obs[0], _row(info)
+        row = _row(info)
+        if self._randomizer is not None:
+            row["domain_randomization"] = dict(self.domain_factors)
+        return obs[0], row
+
+    def _randomized_options(self, options: dict[str, Any] | None) -> dict[str, Any] | None:
+        """The reset options with the drawn task factors applied (subclasses; the grasp
+        environments' ``object_mass``)."""
+        return options
 
     def check_action(self, action: np.ndarray) -> np.ndarray:
         """``action`` as float64, clipped to [-1, 1].
@@ -262,6 +295,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             "task": self._task_state(),
             "rng": self._np_random.bit_generator.state if self._np_random else None,
             "unstable": self.sim.unstable,
+            "domain_factors": dict(self.domain_factors),
         }
 
     def set_episode_state(self, state: dict[str, Any]) -> None:
@@ -272,6 +306,9 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
             self._np_random = np.random.Generator(np.random.PCG64())
             self._np_random.bit_generator.state = state["rng"]
         self.sim.unstable = state["unstable"]
+        self.domain_factors = dict(state.get("domain_factors", {}))
+        if self._randomizer is not None:
+            self._randomizer.apply(self.domain_factors)
 
     def __getstate__(self) -> dict[str, Any]:
         return {"kwargs": self._extra_kwargs() | self._init_kwargs, **self.get_episode_state()}

@@ -121,6 +121,16 @@ class GraspEnv(RollingDiskEnv):
         self._init_kwargs["robot"] = dict(robot or {})
         self.objects = self.task.objects
 
+    DOMAIN_RANDOMIZATION_KEYS = (*RollingDiskEnv.DOMAIN_RANDOMIZATION_KEYS, "object_mass")
+
+    def _randomized_options(self, options: dict[str, Any] | None) -> dict[str, Any] | None:
+        """``object_mass``: the drawn factor becomes the ``mass_scale`` reset option (unless the
+        caller gave one), in place of the task's own mass draw."""
+        factor = self.domain_factors.get("object_mass")
+        if factor is None or (options and "mass_scale" in options):
+            return options
+        return {**(options or {}), "mass_scale": factor}
+
     def _make_task(self) -> GraspTask:
         designs = GRASP_DESIGNS[self.params.family]
         return GraspTask(

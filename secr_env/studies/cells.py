@@ -13,7 +13,9 @@ arm never wrapped the object; ``servo_stall``: the bending tendon reached 98 % o
 tension; ``slip``: lost although wrapped, below stall; ``diverged``), the level at which the
 wrap closed, the final wrap angle and contacts, the peak bending-tendon tension and the stall
 tension (N), the object's half extents (m) and mass (kg), the robot's mass (kg) and their
-ratio. Not classified: notch opening, and the steel tendon's own strength (not modelled).
+ratio, and with ``domain_randomization`` (the environment keyword, e.g. ``{stiffness: [0.8,
+1.2]}``) the factors drawn for the episode (``factor_<key>``). Not classified: notch opening,
+and the steel tendon's own strength (not modelled).
 
 ``curl``: the bending servo ramped from rest to ``level`` over ``duration_s`` in the Bend
 environment; a joint *closes* when its rolling angle (the larger of its two axes) first
@@ -42,6 +44,7 @@ STUDY_DEFAULTS: dict[str, dict[str, Any]] = {
         "mass_scale": 1.0,
         "randomize": True,
         "multiccd": True,
+        "domain_randomization": None,
     },
     "curl": {"variant": "secr", "level": 1.0, "duration_s": 3.0, "close_frac": 0.9},
 }
@@ -101,6 +104,7 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
         randomize=bool(settings["randomize"]),
         multiccd=bool(settings["multiccd"]),
         robot=robot,
+        domain_randomization=settings["domain_randomization"],
     )
     try:
         u: Any = env.unwrapped
@@ -113,6 +117,10 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
             peak[0] = max(peak[0], float(tr.next_obs[tension][0]))
 
         options = {"size_scale": settings["size_scale"], "mass_scale": settings["mass_scale"]}
+        if "object_mass" in (settings["domain_randomization"] or {}):
+            if "mass_scale" in inputs:
+                raise ValueError("give mass_scale or domain_randomization's object_mass, not both")
+            del options["mass_scale"]  # the drawn factor sets the mass
         result = run_episode(
             env, policy, seed=int(inputs["seed"]), options=options, on_step=on_step
         )
@@ -134,7 +142,9 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
         else:
             failure = "slip"
         half = u.task.half_extents[0]
+        drawn = {f"factor_{k}": v for k, v in u.domain_factors.items()}
         return {
+            **drawn,
             "held": held,
             "failure": failure,
             "wrap_closed_level": None if policy.closed_at is None else float(policy.closed_at[1]),

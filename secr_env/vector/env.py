@@ -85,6 +85,12 @@ class BatchedVectorEnv(SyncVectorEnv):
         num_envs = check_int("num_envs", num_envs, 1)
         if backend not in BACKENDS:
             raise ValueError(f"invalid backend={backend!r}: allowed one of {list(BACKENDS)}")
+        if env_kwargs.get("domain_randomization"):
+            raise ValueError(
+                "invalid domain_randomization for the batched vector env: allowed None (its "
+                "worlds share one reset path without it; use gym.make_vec(..., "
+                "vectorization_mode='sync') for randomised worlds)"
+            )
         if env_kwargs.get("render_mode") is not None:
             raise ValueError(
                 f"invalid render_mode={env_kwargs['render_mode']!r} for the batched vector env: "
