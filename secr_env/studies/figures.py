@@ -3,8 +3,9 @@
 Which figures a table gets depends on what it varies: ``in.size_scale`` gives the envelope
 (held fraction over seeds against object size, one curve per robot and object), ``in.mass_scale``
 the payload bars (the heaviest object held in every seed, as a multiple of the robot's mass),
-and a curl study over ``in.robot.k`` the curl order (the first joint to close against k). Needs
-matplotlib (the ``plots`` extra).
+a curl study over ``in.robot.k`` the curl order (the first joint to close against k), and a
+grasp table that varies exactly two numeric inputs a heat map of the held fraction over them.
+Needs matplotlib (the ``plots`` extra).
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ import os
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from secr_env._io import atomic_path
 
@@ -124,4 +127,39 @@ def write_figures(table: str | os.PathLike[str], out_dir: str | os.PathLike[str]
         ax.grid(True, alpha=0.3)
         ax.legend()
         save(fig, "curl_order.png")
+    pair = _two_varied_numbers(rows)
+    if pair is not None and rows and "out.held" in rows[0]:
+        (xk, xs), (yk, ys) = pair
+        held: dict[tuple[float, float], list[bool]] = defaultdict(list)
+        for r in _ok(rows):
+            held[(float(r[xk]), float(r[yk]))].append(r["out.held"] == "True")
+        grid = np.full((len(ys), len(xs)), np.nan)
+        for (x, y), h in held.items():
+            grid[ys.index(y), xs.index(x)] = sum(h) / len(h)
+        fig, ax = plt.subplots(figsize=(6, 4))
+        im = ax.imshow(grid, origin="lower", aspect="auto", vmin=0.0, vmax=1.0, cmap="viridis")
+        ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
+        ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
+        ax.set_xlabel(xk[3:])
+        ax.set_ylabel(yk[3:])
+        fig.colorbar(im, ax=ax, label="held fraction over seeds")
+        save(fig, "heatmap.png")
     return written
+
+
+def _two_varied_numbers(rows: list[dict[str, str]]) -> Any:
+    """The two numeric inputs (other than the seed) that a table varies, each with its sorted
+    values, when it varies exactly two and nothing else; else None."""
+    if not rows:
+        return None
+    varied = [k for k in rows[0] if k.startswith("in.") and k != "in.seed" and _varies(rows, k)]
+    if len(varied) != 2:
+        return None
+    out = []
+    for k in varied:
+        try:
+            values = sorted({float(r[k]) for r in rows})
+        except ValueError:
+            return None
+        out.append((k, values))
+    return tuple(out)
