@@ -206,3 +206,35 @@ def test_grasp_cell_reports_the_drawn_factors_and_applies_object_mass():
     assert out["object_mass_kg"] == pytest.approx(0.040 * out["factor_object_mass"])
     with pytest.raises(ValueError, match="not both"):
         grasp_cell({"seed": 4, "object": "box", "mass_scale": 2.0, "domain_randomization": dr})
+
+
+def test_figures_and_summaries_of_a_table(tmp_path: Path):
+    """A grasp table over size and k gives the envelope and the heat map; the envelope and
+    payload summaries count held seeds per size and stop at the first mass not always held."""
+    pytest.importorskip("matplotlib")
+    from secr_env.studies.figures import envelope, payload, read_table, write_figures
+    from secr_env.studies.sweep import write_table
+
+    rows = []
+    for k in (0.8, 0.9):
+        for s in (0.5, 1.0, 2.0):
+            for seed in (0, 1):
+                held = s < 2.0 and not (k == 0.9 and s == 1.0 and seed == 1)
+                rows.append(
+                    {
+                        "cell": len(rows), "cell_id": str(len(rows)), "status": "ok",
+                        "in.object": "cylinder", "in.robot.k": k, "in.size_scale": s,
+                        "in.seed": seed, "out.held": held,
+                        "out.failure": "held" if held else "slip",
+                        "out.object_half_x_m": 0.03 * s, "out.mass_ratio": s,
+                    }
+                )  # fmt: skip
+    write_table(tmp_path / "results.csv", rows)
+    table = read_table(tmp_path / "results.csv")
+    curve = envelope(table)[("secr", "cylinder")]
+    assert [(round(x), f, n) for x, f, n in curve] == [(15, 1.0, 4), (30, 0.75, 4), (60, 0.0, 4)]
+    assert payload(table)[("secr", "cylinder")]["max_ratio_held"] == 0.5
+    assert payload(table)[("secr", "cylinder")]["first_failure"] == "slip at 1.00"
+    names = sorted(p.name for p in write_figures(tmp_path / "results.csv", tmp_path))
+    assert names == ["envelope.png", "heatmap.png"]  # no payload bars: mass_scale not varied
+    assert all((tmp_path / n).stat().st_size > 1000 for n in names)
