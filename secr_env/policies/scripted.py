@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from secr_env._checks import check_int, check_real
 from secr_env.tasks.grasp import GRASP_DESIGNS
 
 REST = -1.0
@@ -235,22 +236,13 @@ class ContactWrapPolicy:
         squeeze_s: float = 0.5,
         steer_m: float = 0.008,
     ) -> None:
-        def number(name: str, v: Any) -> float:
-            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                raise ValueError(f"invalid {name}={v!r}: allowed a finite number")
-            return float(v)
-
-        for name, v, ok, allowed in (
-            ("rate_per_s", rate_per_s, lambda x: x > 0, "> 0"),
-            ("wrap_rad", wrap_rad, lambda x: 0 < x <= 2 * math.pi, "in (0, 2 pi]"),
-            ("squeeze", squeeze, lambda x: 0 <= x <= 2, "in [0, 2]"),
-            ("squeeze_s", squeeze_s, lambda x: x >= 0, ">= 0"),
-            ("steer_m", steer_m, lambda x: 0 < x < 1, "in (0, 1) m"),
-        ):
-            if not ok(number(name, v)):
-                raise ValueError(f"invalid {name}={v!r}: allowed a number {allowed}")
-        if isinstance(min_contacts, bool) or not isinstance(min_contacts, int) or min_contacts < 1:
-            raise ValueError(f"invalid min_contacts={min_contacts!r}: allowed an integer >= 1")
+        inf = math.inf
+        check_real("rate_per_s", rate_per_s, 0.0, inf, hi_open=True, unit="1/s")
+        check_real("wrap_rad", wrap_rad, 0.0, 2.0 * math.pi, unit="rad")
+        check_real("squeeze", squeeze, 0.0, 2.0, lo_open=False)
+        check_real("squeeze_s", squeeze_s, 0.0, inf, lo_open=False, hi_open=True, unit="s")
+        check_real("steer_m", steer_m, 0.0, 1.0, hi_open=True, unit="m")
+        check_int("min_contacts", min_contacts, 1)
         self.rate_per_s = float(rate_per_s)
         self.wrap_rad = float(wrap_rad)
         self.min_contacts = int(min_contacts)
