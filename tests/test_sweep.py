@@ -106,6 +106,15 @@ def test_a_torn_last_line_is_dropped_on_resume(tmp_path: Path):
             {"study": "curl", "grid": {"level": [1]}, "fixed": {"level": 1}},
             "in both grid and fixed",
         ),
+        ({"study": "grasp", "fixed": {"controller": "nope"}}, "invalid controller='nope'"),
+        (
+            {"study": "grasp", "fixed": {"controller": "shipped", "variant": "ccecr"}},
+            "controller 'shipped' exists for variant 'secr' only",
+        ),
+        (
+            {"study": "grasp", "fixed": {"controller": "tuned", "policy.wrap_rad": 1.2}},
+            "policy.<arg> inputs are for controller 'contact_wrap'",
+        ),
     ],
 )
 def test_configuration_errors_are_caught_before_any_cell_runs(data, message):
@@ -231,10 +240,27 @@ def test_figures_and_summaries_of_a_table(tmp_path: Path):
                 )  # fmt: skip
     write_table(tmp_path / "results.csv", rows)
     table = read_table(tmp_path / "results.csv")
-    curve = envelope(table)[("secr", "cylinder")]
-    assert [(round(x), f, n) for x, f, n in curve] == [(15, 1.0, 4), (30, 0.75, 4), (60, 0.0, 4)]
-    assert payload(table)[("secr", "cylinder")]["max_ratio_held"] == 0.5
-    assert payload(table)[("secr", "cylinder")]["first_failure"] == "slip at 1.00"
+    curves = envelope(table)  # one curve per k (the other varied input)
+    assert [(round(x), f, n) for x, f, n in curves[("secr", "cylinder", "0.8")]] == [
+        (15, 1.0, 2),
+        (30, 1.0, 2),
+        (60, 0.0, 2),
+    ]
+    assert [f for _, f, _ in curves[("secr", "cylinder", "0.9")]] == [1.0, 0.5, 0.0]
+    # payload: the same outcomes read as a mass sweep (mass_ratio = the scale), per k
+    mass_rows = [
+        {
+            **{k: v for k, v in r.items() if k != "in.size_scale"},
+            "in.mass_scale": r["in.size_scale"],
+        }
+        for r in table
+    ]
+    by_k = payload(mass_rows)
+    assert by_k[("secr", "cylinder", "0.8")] == {
+        "max_ratio_held": 1.0,
+        "first_failure": "slip at 2.00",
+    }
+    assert by_k[("secr", "cylinder", "0.9")]["first_failure"] == "slip at 1.00"
     names = sorted(p.name for p in write_figures(tmp_path / "results.csv", tmp_path))
     assert names == ["envelope.png", "heatmap.png"]  # no payload bars: mass_scale not varied
     assert all((tmp_path / n).stat().st_size > 1000 for n in names)

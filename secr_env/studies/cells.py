@@ -7,11 +7,14 @@ study's settings (below) plus ``robot.<field>`` overrides of
 ``grasp``: one episode of the grasp environment of ``variant`` with ``object`` at ``size_scale``
 and ``mass_scale`` times its nominal size and mass (the grasp task's reset options: a larger
 object is placed with its face towards the arm and its top where the nominal one has them),
-driven by :class:`~secr_env.policies.ContactWrapPolicy` (``policy.<arg>`` overrides its
-arguments). Outputs: ``held`` (the episode's success), ``failure`` (``held``, ``no_wrap``: the
-arm never wrapped the object; ``servo_stall``: the bending tendon reached 98 % of the stall
-tension; ``slip``: lost although wrapped, below stall; ``diverged``), the level at which the
-wrap closed, the final wrap angle and contacts, the peak bending-tendon tension and the stall
+driven by ``controller``: ``contact_wrap`` (default,
+:class:`~secr_env.policies.ContactWrapPolicy`; ``policy.<arg>`` overrides its arguments),
+``tuned`` (the closed-loop grasp tuned per object at its nominal size) or ``shipped`` (the PPO
+policy shipped for SECR-Grasp-v0, on its observation). Outputs: ``held`` (the episode's
+success), ``failure`` (``held``; ``no_wrap``: at no step a wrap angle of 1 rad with 2 robot
+contacts; ``servo_stall``: the bending tendon reached 98 % of the stall tension; ``slip``:
+lost although wrapped, below stall; ``diverged``), the level at which the contact wrap
+closed, the final wrap angle and contacts, the peak bending-tendon tension and the stall
 tension (N), the object's half extents (m) and mass (kg), the robot's mass (kg) and their
 ratio, and with ``domain_randomization`` (the environment keyword, e.g. ``{stiffness: [0.8,
 1.2]}``) the factors drawn for the episode (``factor_<key>``). Not classified: notch opening,
@@ -45,10 +48,16 @@ STUDY_DEFAULTS: dict[str, dict[str, Any]] = {
         "randomize": True,
         "multiccd": True,
         "domain_randomization": None,
+        "controller": "contact_wrap",
     },
     "curl": {"variant": "secr", "level": 1.0, "duration_s": 3.0, "close_frac": 0.9},
 }
 _POLICY_ARGS = ("rate_per_s", "wrap_rad", "min_contacts", "squeeze", "squeeze_s", "steer_m")
+#: Grasp controllers: the contact-closed wrap; the closed-loop grasp tuned per object at its
+#: nominal size (``ClosedLoopGraspPolicy``); the PPO policy shipped for SECR-Grasp-v0.
+CONTROLLERS = ("contact_wrap", "tuned", "shipped")
+# "Wrapped" for the failure classes: ContactWrapPolicy's default closing condition.
+_WRAPPED_RAD, _WRAPPED_CONTACTS = 1.0, 2
 _STALL_FRACTION = 0.98
 
 
@@ -83,10 +92,19 @@ def _split(study: str, inputs: dict[str, Any]) -> tuple[dict, dict, dict]:
 
 
 def check_inputs(study: str, inputs: dict[str, Any]) -> None:
-    """ValueError for an unknown study or an input it does not read (no simulation)."""
+    """ValueError for an unknown study, an input it does not read, or a controller that does
+    not fit the cell (no simulation)."""
     if study not in STUDIES:
         raise ValueError(f"invalid study={study!r}: allowed {sorted(STUDIES)}")
-    _split(study, inputs)
+    settings, _, policy = _split(study, inputs)
+    if study == "grasp":
+        controller = settings["controller"]
+        if controller not in CONTROLLERS:
+            raise ValueError(f"invalid controller={controller!r}: allowed {list(CONTROLLERS)}")
+        if controller == "shipped" and settings["variant"] != "secr":
+            raise ValueError("controller 'shipped' exists for variant 'secr' only")
+        if policy and controller != "contact_wrap":
+            raise ValueError("policy.<arg> inputs are for controller 'contact_wrap'")
 
 
 def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
@@ -95,9 +113,17 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
 
     import secr_env  # noqa: F401  (registers the ids)
     from secr_env.envs.registration import env_id
-    from secr_env.policies import ContactWrapPolicy, run_episode
+    from secr_env.policies import ClosedLoopGraspPolicy, ContactWrapPolicy, run_episode
 
+    check_inputs("grasp", inputs)
     settings, robot, policy_kw = _split("grasp", inputs)
+    controller = settings["controller"]
+    extra: dict[str, Any] = {}
+    if controller == "shipped":
+        from secr_env.policies.trained import load_shipped
+
+        actor = load_shipped("SECR-Grasp-v0")
+        extra = dict(actor.metadata.get("env_kwargs") or {})
     env = gym.make(
         env_id(settings["variant"], "Grasp"),
         object=settings["object"],
@@ -105,16 +131,24 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
         multiccd=bool(settings["multiccd"]),
         robot=robot,
         domain_randomization=settings["domain_randomization"],
+        **extra,
     )
     try:
         u: Any = env.unwrapped
-        policy = ContactWrapPolicy(**policy_kw)
+        policy: Any
+        if controller == "contact_wrap":
+            policy = ContactWrapPolicy(**policy_kw)
+        elif controller == "tuned":
+            policy = ClosedLoopGraspPolicy(u.params.family)
+        else:
+            policy = actor
         peak = [0.0]
-        layout = u.observation_layout
-        tension = layout.slice("tendon_tension_n")
+        wrapped = [False]
 
         def on_step(tr: Any) -> None:
-            peak[0] = max(peak[0], float(tr.next_obs[tension][0]))
+            peak[0] = max(peak[0], float(u.idx.tendon_tensions(u.data)[0]))
+            wrap = float(tr.next_info["wrap_angle"]) >= _WRAPPED_RAD
+            wrapped[0] |= wrap and int(tr.next_info["contacts"]) >= _WRAPPED_CONTACTS
 
         options = {"size_scale": settings["size_scale"], "mass_scale": settings["mass_scale"]}
         if "object_mass" in (settings["domain_randomization"] or {}):
@@ -135,7 +169,7 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
             failure = "held"
         elif info.get("sim_unstable"):
             failure = "diverged"
-        elif policy.closed_at is None:
+        elif not wrapped[0]:
             failure = "no_wrap"
         elif peak[0] >= _STALL_FRACTION * stall:
             failure = "servo_stall"
@@ -147,7 +181,11 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
             **drawn,
             "held": held,
             "failure": failure,
-            "wrap_closed_level": None if policy.closed_at is None else float(policy.closed_at[1]),
+            "wrap_closed_level": (
+                float(policy.closed_at[1])
+                if controller == "contact_wrap" and policy.closed_at is not None
+                else None
+            ),
             "wrap_angle_rad": float(info["wrap_angle"]),
             "contacts": int(info["contacts"]),
             "peak_bend_tension_n": peak[0],

@@ -41,27 +41,46 @@ def object_size_mm(row: dict[str, str]) -> float:
     return 1000.0 * (half_x if row.get("in.object") == "cylinder" else 2.0 * half_x)
 
 
-def envelope(rows: list[dict[str, str]]) -> dict[tuple[str, str], list[tuple[float, float, int]]]:
-    """(variant, object) -> [(size mm, held fraction, seeds)] sorted by size."""
-    groups: dict[tuple[str, str, float], list[bool]] = defaultdict(list)
+def _group(rows: list[dict[str, str]], axis: str) -> Any:
+    """A function giving a row's curve: (variant, object, then the values of every other input
+    the table varies, in column order), leaving out ``axis`` and the seed."""
+    others = [
+        k
+        for k in (rows[0] if rows else {})
+        if k.startswith("in.")
+        and k not in (axis, "in.seed", "in.variant", "in.object")
+        and _varies(rows, k)
+    ]
+
+    def key(r: dict[str, str]) -> tuple[str, ...]:
+        head = (r.get("in.variant", "secr"), r.get("in.object", "cylinder"))
+        return head + tuple(r[k] for k in others)
+
+    return key
+
+
+def envelope(rows: list[dict[str, str]]) -> dict[tuple[str, ...], list[tuple[float, float, int]]]:
+    """Curve -> [(size mm, held fraction, seeds)] sorted by size; a curve is (variant, object,
+    then the value of every other varied input, e.g. the controller)."""
+    curve = _group(rows, "in.size_scale")
+    groups: dict[tuple[tuple[str, ...], float], list[bool]] = defaultdict(list)
     for r in _ok(rows):
-        key = (r.get("in.variant", "secr"), r.get("in.object", "cylinder"), object_size_mm(r))
-        groups[key].append(r["out.held"] == "True")
-    out: dict[tuple[str, str], list[tuple[float, float, int]]] = defaultdict(list)
-    for (variant, obj, size), held in sorted(groups.items()):
-        out[(variant, obj)].append((size, sum(held) / len(held), len(held)))
+        groups[(curve(r), object_size_mm(r))].append(r["out.held"] == "True")
+    out: dict[tuple[str, ...], list[tuple[float, float, int]]] = defaultdict(list)
+    for (key, size), held in sorted(groups.items()):
+        out[key].append((size, sum(held) / len(held), len(held)))
     return dict(out)
 
 
-def payload(rows: list[dict[str, str]]) -> dict[tuple[str, str], dict[str, Any]]:
-    """(variant, object) -> the heaviest mass ratio held in every seed, with the failure mode
-    of the lightest object that was not held in some seed."""
-    groups: dict[tuple[str, str], dict[float, list[dict[str, str]]]] = defaultdict(
+def payload(rows: list[dict[str, str]]) -> dict[tuple[str, ...], dict[str, Any]]:
+    """Curve (as in :func:`envelope`) -> the heaviest mass ratio held in every seed, with the
+    failure mode of the lightest object that was not held in some seed."""
+    curve = _group(rows, "in.mass_scale")
+    groups: dict[tuple[str, ...], dict[float, list[dict[str, str]]]] = defaultdict(
         lambda: defaultdict(list)
     )
     for r in _ok(rows):
-        key = (r.get("in.variant", "secr"), r.get("in.object", "cylinder"))
-        groups[key][float(r["out.mass_ratio"])].append(r)
+        groups[curve(r)][float(r["out.mass_ratio"])].append(r)
     out = {}
     for key, by_ratio in groups.items():
         best, failure = 0.0, "none (held at every mass)"
@@ -96,8 +115,8 @@ def write_figures(table: str | os.PathLike[str], out_dir: str | os.PathLike[str]
 
     if _varies(rows, "in.size_scale"):
         fig, ax = plt.subplots(figsize=(6, 4))
-        for (variant, obj), pts in envelope(rows).items():
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"{variant} {obj}")
+        for key, pts in envelope(rows).items():
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=" ".join(key))
         ax.set_xscale("log")
         ax.set_xlabel("object size (mm; cylinder radius, else extent along x)")
         ax.set_ylabel("held fraction over seeds")
@@ -108,7 +127,7 @@ def write_figures(table: str | os.PathLike[str], out_dir: str | os.PathLike[str]
     if _varies(rows, "in.mass_scale"):
         data = payload(rows)
         fig, ax = plt.subplots(figsize=(6, 4))
-        labels = [f"{v}\n{o}" for v, o in data]
+        labels = ["\n".join(key) for key in data]
         ax.bar(labels, [d["max_ratio_held"] for d in data.values()])
         ax.set_ylabel("heaviest object held / robot mass")
         save(fig, "payload.png")
