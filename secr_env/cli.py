@@ -1,4 +1,4 @@
-"""Command line: ``secr-env model|demo|validate|train|evaluate|export``.
+"""Command line: ``secr-env model|demo|view|mjcf|validate|train|evaluate|export|sweep``.
 
 Every command follows one error convention: a user error (a bad argument or value, a missing or
 invalid file, a missing optional dependency) is one line ``secr-env: error: MESSAGE`` on stderr
