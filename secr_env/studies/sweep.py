@@ -25,8 +25,11 @@ Resume: running the same configuration into the same directory skips every cell 
 ``results.jsonl`` (``retry_failed=True`` runs the failed ones again); a line cut short by a
 kill is dropped. Another configuration in that directory is an error.
 
-Engines: ``local`` runs the cells one after another in this process; ``ray`` runs each cell
-as a Ray task (``ray.init()`` on this machine with ``workers`` CPUs, or ``address`` to join a
+A progress bar (tqdm) counts the cells done and shows the failed ones and those pending
+(submitted, running or queued).
+
+Engines: ``local`` runs the cells one after another in this process; ``ray`` runs each cell as
+a Ray task (``ray.init()`` on this machine with ``workers`` CPUs, or ``address`` to join a
 cluster). A cell's result depends on its inputs only, so both engines give the same table.
 """
 
@@ -41,7 +44,7 @@ import os
 import sys
 import time
 import traceback
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -335,7 +338,9 @@ def run_sweep(
     failed = sum(r["status"] == "failed" for r in keep.values())
     start = time.perf_counter()
 
-    def finished(i: int, result: dict[str, Any]) -> None:
+    def finished(i: int, result: dict[str, Any], in_flight: int) -> None:
+        """Record cell ``i``'s result; ``in_flight``: cells submitted and not finished (running
+        or queued), shown on the progress bar as ``pending``."""
         nonlocal failed
         row = {"cell": i, "cell_id": ids[i], "study": config.study, "inputs": cells[i]}
         row.update(result, versions=versions)
@@ -344,16 +349,14 @@ def run_sweep(
         failed += result["status"] == "failed"
         if bar is not None:
             bar.update(1)
-            bar.set_postfix(failed=failed)
+            bar.set_postfix(failed=failed, pending=in_flight)
 
     try:
         if backend == "local":
             for i, inputs in todo:
-                if bar is not None:
-                    bar.set_postfix(failed=failed, running=1)
-                finished(i, run_cell(config.study, inputs))
+                finished(i, run_cell(config.study, inputs), 0)
         elif todo:
-            _run_on_ray(config, todo, finished, address, workers, bar)
+            _run_on_ray(config, todo, finished, address, workers)
     finally:
         if bar is not None:
             bar.close()
@@ -364,7 +367,15 @@ def run_sweep(
     )
 
 
-def _run_on_ray(config, todo, finished, address, workers, bar) -> None:
+def _run_on_ray(
+    config: SweepConfig,
+    todo: list[tuple[int, dict[str, Any]]],
+    finished: Callable[[int, dict[str, Any], int], None],
+    address: str | None,
+    workers: int | None,
+) -> None:
+    """Run ``todo`` (cell index, inputs) as Ray tasks; ``finished`` gets each result as it
+    comes. Starts (and shuts down) a local Ray instance unless one is running."""
     import logging
 
     import ray
@@ -396,9 +407,7 @@ def _run_on_ray(config, todo, finished, address, workers, bar) -> None:
                         "error": f"{type(exc).__name__}: {exc}".splitlines()[0],
                         "wall_s": None,
                     }
-                finished(i, result)
-            if bar is not None:
-                bar.set_postfix(running=len(pending))
+                finished(i, result, len(pending))
     finally:
         if started_here:
             ray.shutdown()
