@@ -335,6 +335,7 @@ def test_train_py_reports_user_errors_in_one_line(tmp_path: Path):
             "secr-env: error: invalid env_wrapper='os.system': allowed classes of",
         ),
         (["--vecnormalize", "x.npz"], "secr-env: error: vecnormalize is for resuming"),
+        (["--env-kwargs", "{bad"], "secr-env: error: argument --env-kwargs: not valid JSON"),
     ],
 )
 def test_train_command_reports_user_errors_in_one_line(tmp_path, monkeypatch, capsys, argv, line):

@@ -36,9 +36,12 @@ class _KeyValues(argparse.Action):
 
         items = list(values)
         if len(items) == 1 and items[0].lstrip().startswith("{"):
-            value = _json_dict(items[0]) if self.dest == "env_kwargs" else None
-            if value is None:
+            if self.dest != "env_kwargs":
                 parser.error(f"{option_string}: give key:value pairs (e.g. gamma:0.98)")
+            try:
+                value = _json_dict(items[0])
+            except argparse.ArgumentTypeError as exc:  # an Action's errors are not converted
+                parser.error(f"argument {option_string}: {exc}")
         else:
             if self.dest == "hyperparams" and any(v.endswith((".yml", ".yaml")) for v in items):
                 parser.error(
