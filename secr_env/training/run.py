@@ -74,8 +74,9 @@ class TrainConfig:
 
     def check(self) -> None:
         """ValueError for a bad value: a count out of range, an unknown algorithm or vec
-        backend, a warm start outside the Grasp ids, an unknown env id or a keyword argument
-        the env does not take (one env is built to check the last two)."""
+        backend, a warm start outside the Grasp ids, bad hyper-parameters (an ``env_wrapper``
+        needs ``vec_backend="none"``), an unknown env id or a keyword argument the env does not
+        take (one env is built to check the last two)."""
         check_choice("algo", self.algo, ALGOS)
         for name, lo in (("timesteps", 1), ("n_envs", 1)):
             if getattr(self, name) is not None:
@@ -105,7 +106,13 @@ class TrainConfig:
             )
         from secr_env.policies.rollout import make_env
 
-        make_env(self.env, **self.resolved_env_kwargs(self.resolved_hyperparams())).close()
+        hp = self.resolved_hyperparams()
+        if hp.get("env_wrapper") and self.vec_backend != "none":
+            raise ValueError(
+                f"env_wrapper needs vec_backend='none' (the batched {self.vec_backend!r} vector "
+                "env has no per-world gymnasium env to wrap)"
+            )
+        make_env(self.env, **self.resolved_env_kwargs(hp)).close()
 
     def resolved_hyperparams(self) -> dict[str, Any]:
         """The entry for ``env`` of ``conf_file`` (or the shipped file) with ``hyperparams``
@@ -144,7 +151,7 @@ class TrainResult:
     signal: int | None  # the signal that interrupted, if any
 
 
-def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
+def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path, env_kwargs: dict[str, Any]) -> None:
     """Behaviour cloning of the scripted grasp before RL (:mod:`secr_env.training.pretrain`);
     the demonstration seeds (``seed + 20000 ...``) are disjoint from training and evaluation."""
     import numpy as np
@@ -156,7 +163,7 @@ def _warm_start(model: Any, cfg: TrainConfig, run_dir: Path) -> None:
         cfg.pretrain_episodes,
         cfg.seed + 20_000,
         float(model.gamma),
-        cfg.resolved_env_kwargs(cfg.resolved_hyperparams()),
+        env_kwargs,
         action_noise=0.0,
     )
     fit = pretrain_from_scripted(model, demos, seed=cfg.seed)
@@ -355,11 +362,6 @@ def train(cfg: TrainConfig) -> TrainResult:
     normalize, norm_kwargs = normalize_settings(hp)
     if cfg.normalize is not None:
         normalize = cfg.normalize
-    if hp.get("env_wrapper") and cfg.vec_backend != "none":
-        raise ValueError(
-            f"env_wrapper needs vec_backend='none' (the batched {cfg.vec_backend!r} vector env "
-            "has no per-world gymnasium env to wrap)"
-        )
 
     run_dir = run_dir_for(cfg)
     _check_run_dir(run_dir, cfg)
@@ -435,7 +437,7 @@ def _train_in(
                 **kwargs,
             )
             if cfg.pretrain_episodes > 0:
-                _warm_start(model, cfg, run_dir)
+                _warm_start(model, cfg, run_dir, env_kwargs)
         callbacks: list[BaseCallback] = []
         if cfg.save_freq > 0:
             callbacks.append(AtomicCheckpointCallback(cfg.save_freq, run_dir, cfg.algo))
