@@ -19,7 +19,12 @@ from gymnasium import spaces
 
 from secr_env._checks import check_int, check_real
 from secr_env.model.params import RobotParams, preset
-from secr_env.sim.randomization import ROBOT_FACTORS, DomainRandomizer, check_ranges
+from secr_env.sim.randomization import (
+    ROBOT_FACTORS,
+    DomainRandomizer,
+    check_ranges,
+    draw_factors,
+)
 from secr_env.sim.simulation import SceneHook, Simulation, frame_skip_for
 from secr_env.sim.state import BatchState
 from secr_env.tasks.base import Task
@@ -118,7 +123,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self.data = self.sim.data
         self.idx = self.sim.idx
         self._randomizer = (
-            DomainRandomizer(self.model, self.params.n_joints, self.params.n_disks, self._dr_ranges)
+            DomainRandomizer(self.model, self.params.n_joints, self.params.n_disks)
             if self._dr_ranges
             else None
         )
@@ -183,10 +188,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         super().reset(seed=seed)
         self.sim.reset()
         if self._randomizer is not None:
-            self.domain_factors = {
-                k: float(self.np_random.uniform(*self._dr_ranges[k]))
-                for k in sorted(self._dr_ranges)
-            }
+            self.domain_factors = draw_factors(self._dr_ranges, self.np_random)
             self._randomizer.apply(self.domain_factors)
             options = self._randomized_options(options)
         self.task.reset_world(0, self.model, self.data, self.np_random, options)

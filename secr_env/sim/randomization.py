@@ -56,7 +56,7 @@ def check_ranges(ranges: Any, allowed: tuple[str, ...]) -> dict[str, tuple[float
             f"invalid domain_randomization={ranges!r}: allowed a dict of key: (low, high)"
         )
     out = {}
-    lo_max, hi_max = FACTOR_LIMITS
+    lo_limit, hi_limit = FACTOR_LIMITS
     for key, value in ranges.items():
         if key not in allowed:
             raise ValueError(f"invalid domain_randomization key {key!r}: allowed {list(allowed)}")
@@ -66,13 +66,21 @@ def check_ranges(ranges: Any, allowed: tuple[str, ...]) -> dict[str, tuple[float
             raise ValueError(
                 f"invalid domain_randomization[{key!r}]={value!r}: allowed (low, high)"
             ) from None
-        if not (math.isfinite(low) and math.isfinite(high) and lo_max <= low <= high <= hi_max):
+        if not (math.isfinite(low) and math.isfinite(high) and lo_limit <= low <= high <= hi_limit):
             raise ValueError(
                 f"invalid domain_randomization[{key!r}]={value!r}: allowed factors "
-                f"{lo_max} <= low <= high <= {hi_max}"
+                f"{lo_limit} <= low <= high <= {hi_limit}"
             )
         out[str(key)] = (low, high)
     return out
+
+
+def draw_factors(
+    ranges: Mapping[str, tuple[float, float]], rng: np.random.Generator
+) -> dict[str, float]:
+    """One factor per key of ``ranges``, uniform in its range, drawn in sorted key order from
+    ``rng`` (so a seed gives the same factors whatever the mapping's order)."""
+    return {k: float(rng.uniform(*ranges[k])) for k in sorted(ranges)}
 
 
 class DomainRandomizer:
@@ -82,19 +90,10 @@ class DomainRandomizer:
         model: the compiled scene (changed in place by :meth:`apply`).
         n_joints: the robot's joint count (``RobotParams.n_joints``).
         n_disks: the robot's disk count.
-        ranges: checked ranges of :data:`ROBOT_FACTORS` keys (other keys are ignored: the
-            environment handles them).
     """
 
-    def __init__(
-        self,
-        model: mujoco.MjModel,
-        n_joints: int,
-        n_disks: int,
-        ranges: Mapping[str, tuple[float, float]],
-    ) -> None:
+    def __init__(self, model: mujoco.MjModel, n_joints: int, n_disks: int) -> None:
         self.model = model
-        self.ranges = {k: v for k, v in ranges.items() if k in ROBOT_FACTORS}
         joints = []
         for j in range(n_joints):
             for axis in ("x", "y"):
@@ -124,12 +123,9 @@ class DomainRandomizer:
             "biasprm": model.actuator_biasprm[self._bias_acts, :3].copy(),
         }
 
-    def draw(self, rng: np.random.Generator) -> dict[str, float]:
-        """One factor per configured key, drawn in sorted key order from ``rng``."""
-        return {k: float(rng.uniform(*self.ranges[k])) for k in sorted(self.ranges)}
-
     def apply(self, factors: Mapping[str, float]) -> None:
-        """Reset the constants to nominal and multiply them by ``factors`` (missing: 1)."""
+        """Reset the constants to nominal and multiply them by the :data:`ROBOT_FACTORS` of
+        ``factors`` (missing: 1; other keys, such as ``object_mass``, are the env's)."""
         m, nom = self.model, self._nominal
         f = {k: float(factors.get(k, 1.0)) for k in ROBOT_FACTORS}
         m.jnt_stiffness[self._joints] = nom["stiffness"] * f["stiffness"]
