@@ -91,12 +91,9 @@ def _split(study: str, inputs: dict[str, Any]) -> tuple[dict, dict, dict]:
     return settings, robot, policy
 
 
-def check_inputs(study: str, inputs: dict[str, Any]) -> None:
-    """ValueError for an unknown study, an input it does not read, or a controller that does
-    not fit the cell (no simulation)."""
-    if study not in STUDIES:
-        raise ValueError(f"invalid study={study!r}: allowed {sorted(STUDIES)}")
-    settings, _, policy = _split(study, inputs)
+def _checked(study: str, inputs: dict[str, Any]) -> tuple[dict, dict, dict]:
+    """:func:`_split`, with the grasp inputs that must fit together checked too."""
+    settings, robot, policy = _split(study, inputs)
     if study == "grasp":
         controller = settings["controller"]
         if controller not in CONTROLLERS:
@@ -105,6 +102,17 @@ def check_inputs(study: str, inputs: dict[str, Any]) -> None:
             raise ValueError("controller 'shipped' exists for variant 'secr' only")
         if policy and controller != "contact_wrap":
             raise ValueError("policy.<arg> inputs are for controller 'contact_wrap'")
+        if "mass_scale" in inputs and "object_mass" in (settings["domain_randomization"] or {}):
+            raise ValueError("give mass_scale or domain_randomization's object_mass, not both")
+    return settings, robot, policy
+
+
+def check_inputs(study: str, inputs: dict[str, Any]) -> None:
+    """ValueError for an unknown study, an input it does not read, or inputs that do not fit
+    together (a controller and its robot; a mass given twice); no simulation."""
+    if study not in STUDIES:
+        raise ValueError(f"invalid study={study!r}: allowed {sorted(STUDIES)}")
+    _checked(study, inputs)
 
 
 def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
@@ -115,8 +123,7 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
     from secr_env.envs.registration import env_id
     from secr_env.policies import ClosedLoopGraspPolicy, ContactWrapPolicy, run_episode
 
-    check_inputs("grasp", inputs)
-    settings, robot, policy_kw = _split("grasp", inputs)
+    settings, robot, policy_kw = _checked("grasp", inputs)
     controller = settings["controller"]
     extra: dict[str, Any] = {}
     if controller == "shipped":
@@ -152,8 +159,6 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
 
         options = {"size_scale": settings["size_scale"], "mass_scale": settings["mass_scale"]}
         if "object_mass" in (settings["domain_randomization"] or {}):
-            if "mass_scale" in inputs:
-                raise ValueError("give mass_scale or domain_randomization's object_mass, not both")
             del options["mass_scale"]  # the drawn factor sets the mass
         result = run_episode(
             env, policy, seed=int(inputs["seed"]), options=options, on_step=on_step
@@ -163,7 +168,6 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
         object_mass = float(u.model.body_mass[h.body])
         robot_mass = float(u.model.body_subtreemass[u.model.body(nm.disk(0)).id])
         stall = float(u.params.max_tendon_tension_n())
-        # The observation's tensions are normalised only by name: they are newtons.
         held = bool(info["is_success"])
         if held:
             failure = "held"
@@ -210,7 +214,7 @@ def curl_cell(inputs: dict[str, Any]) -> dict[str, Any]:
     from secr_env.envs.registration import env_id
     from secr_env.policies import CurlPolicy, run_episode
 
-    settings, robot, _ = _split("curl", inputs)
+    settings, robot, _ = _checked("curl", inputs)
     env = gym.make(env_id(settings["variant"], "Bend"), robot=robot)
     try:
         u: Any = env.unwrapped
