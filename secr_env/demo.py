@@ -75,14 +75,16 @@ def make_demo(
         kwargs.update(render_mode="rgb_array", width=width, height=height, camera_name=camera)
     if demo == "grasp":
         kwargs["object"] = obj
-        policy: ScriptedPolicy = GraspPolicy.for_object(obj, variant)
+    env = make_env(env_id, **kwargs)
+    if demo == "grasp":
+        release_s = float(cast("Any", env.unwrapped).grasp_time_s)
+        policy: ScriptedPolicy = GraspPolicy.for_object(obj, variant, release_s)
     elif demo == "curl":
         policy = CurlPolicy()
     elif demo == "uncurl":
         policy = UncurlPolicy()
     else:
         policy = ContractBendPolicy()
-    env = make_env(env_id, **kwargs)
     return env, policy, steps
 
 

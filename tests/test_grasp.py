@@ -9,6 +9,7 @@ from secr_env.policies import (
     ContractBendPolicy,
     CurlPolicy,
     GraspPolicy,
+    TunedGraspPolicy,
     UncurlPolicy,
     run_episode,
 )
@@ -179,3 +180,33 @@ def test_object_observation_ignores_the_robot():
     assert full.observation_space.shape[0] > 12
     with pytest.raises(ValueError, match="observation"):
         gym.make("SECR-Grasp-v0", observation="pixels")
+
+
+def test_the_scripted_grasp_squeezes_after_the_release():
+    """The design table's squeeze starts at the environment's release time and is ramped in
+    over ``squeeze_s``; the cylinder has none (a squeezed round object is pushed out)."""
+    from secr_env.tasks.grasp import GRASP_DESIGNS
+
+    design = GRASP_DESIGNS["secr"]["mouse"]
+    assert design.hold_squeeze > 0.0 and GRASP_DESIGNS["secr"]["cylinder"].hold_squeeze == 0.0
+    pol = GraspPolicy.for_object("mouse", "secr", release_s=2.5)
+    level = np.float32(design.bend_level)
+    for t in (2.0, 2.4, 2.5):  # the wrap's level until the release
+        assert pol.action_at(t)[0] == level
+    mid = pol.action_at(2.5 + pol.squeeze_s / 2)[0]
+    assert mid == np.float32(design.bend_level + design.hold_squeeze / 2)
+    assert pol.action_at(4.0)[0] == np.float32(design.bend_level + design.hold_squeeze)
+    cyl = GraspPolicy.for_object("cylinder", "secr")
+    assert cyl.action_at(4.0)[0] == cyl.action_at(2.5)[0]
+    # The tuned policies take the release time from the environment.
+    env = gym.make("SECR-Grasp-v0", grasp_time_s=2.5, hold_time_s=1.0)
+    tuned = TunedGraspPolicy.for_env(env)
+    assert tuned.release_s == 2.5
+    np.testing.assert_array_equal(
+        tuned.act(None, {"time": 2.75, "object": "mouse"}), pol.action_at(2.75)
+    )
+    for bad in ({"squeeze": -0.1}, {"squeeze_s": -1.0}, {"release_s": float("nan")}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            GraspPolicy(**bad)
+    with pytest.raises(ValueError, match="release_s"):
+        TunedGraspPolicy("secr", release_s=-1.0)

@@ -77,7 +77,7 @@ def test_clamped_wrapped_object_does_not_creep_under_noise(env_id, obj):
     env = gym.make(env_id, object=obj, grasp_time_s=15.0, max_episode_steps=2000)
     u = env.unwrapped
     env.reset(seed=0)
-    pol = GraspPolicy.for_object(obj, variant)
+    pol = GraspPolicy.for_object(obj, variant, release_s=u.grasp_time_s)  # the grasp phase's wrap
     for _ in range(125):
         env.step(pol.action_at(u.data.time))
     quiet = 0

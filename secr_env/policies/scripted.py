@@ -114,24 +114,44 @@ class ContractBendPolicy(ScriptedPolicy):
 
 @dataclass(frozen=True)
 class GraspPolicy(ScriptedPolicy):
-    """Wrap: ramp the bending servo to the object's level over ``wrap_s`` and hold it through
-    the release and the hold phase (levels: :data:`secr_env.tasks.grasp.GRASP_DESIGNS`)."""
+    """Wrap: ramp the bending servo to the object's level over ``wrap_s``, hold it until the
+    support is taken away at ``release_s``, then add ``squeeze`` over ``squeeze_s`` and hold
+    that to the end (levels and squeezes: :data:`secr_env.tasks.grasp.GRASP_DESIGNS`).
+
+    ``release_s`` (s) must be the environment's ``grasp_time_s`` (default 3 s) for the squeeze
+    to start at the release; :meth:`for_object` and :meth:`TunedGraspPolicy.for_env` set it.
+    """
 
     name: str = "grasp"
     level: float = 0.2
     wrap_s: float = 2.0
+    squeeze: float = 0.0
+    release_s: float = 3.0
+    squeeze_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        check_real("squeeze", self.squeeze, 0.0, 2.0, lo_open=False)
+        for name in ("release_s", "squeeze_s"):
+            value = getattr(self, name)
+            check_real(name, value, 0.0, math.inf, lo_open=False, hi_open=True, unit="s")
 
     @classmethod
-    def for_object(cls, obj: str, variant: str = "secr") -> GraspPolicy:
-        """The tuned policy for ``obj`` on robot ``variant`` ("secr" or "ccecr")."""
+    def for_object(cls, obj: str, variant: str = "secr", release_s: float = 3.0) -> GraspPolicy:
+        """The tuned policy for ``obj`` on robot ``variant`` ("secr" or "ccecr"), for an
+        environment that takes the support away at ``release_s`` (s, its ``grasp_time_s``)."""
         if variant not in GRASP_DESIGNS:
             raise ValueError(f"invalid variant={variant!r}: allowed {sorted(GRASP_DESIGNS)}")
         if obj not in GRASP_DESIGNS[variant]:
             raise ValueError(f"invalid object={obj!r}: allowed {sorted(GRASP_DESIGNS[variant])}")
-        return cls(level=GRASP_DESIGNS[variant][obj].bend_level)
+        design = GRASP_DESIGNS[variant][obj]
+        return cls(level=design.bend_level, squeeze=design.hold_squeeze, release_s=release_s)
 
     def action_at(self, t: float) -> np.ndarray:
-        return _command(_ramp(t, 0.0, self.wrap_s, REST, self.level), REST, REST)
+        bend = _ramp(t, 0.0, self.wrap_s, REST, self.level)
+        if self.squeeze > 0.0 and t >= self.release_s:
+            held = min(self.level + self.squeeze, 1.0)
+            bend = _ramp(t, self.release_s, self.squeeze_s, self.level, held)
+        return _command(bend, REST, REST)
 
 
 @dataclass(frozen=True)
@@ -143,25 +163,32 @@ class TunedGraspPolicy:
 
     Args:
         variant: robot family, ``"secr"`` or ``"ccecr"`` (see :meth:`for_env`).
+        release_s: when the environment takes the support away (s, its ``grasp_time_s``),
+            where the squeeze after release starts (:class:`GraspPolicy`).
     """
 
     variant: str = "secr"
+    release_s: float = 3.0
 
     def __post_init__(self) -> None:
         if self.variant not in GRASP_DESIGNS:
             raise ValueError(f"invalid variant={self.variant!r}: allowed {sorted(GRASP_DESIGNS)}")
+        inf = math.inf
+        check_real("release_s", self.release_s, 0.0, inf, lo_open=False, hi_open=True, unit="s")
 
     @classmethod
     def for_env(cls, env: Any) -> TunedGraspPolicy:
-        """The policy for the robot of grasp environment ``env`` (a gymnasium env)."""
-        return cls(env.unwrapped.params.family)
+        """The policy for the robot and release time of grasp environment ``env`` (a
+        gymnasium env)."""
+        u = env.unwrapped
+        return cls(u.params.family, release_s=float(u.grasp_time_s))
 
     def reset(self) -> None:
         """Nothing to reset (the object is read from every step's ``info``)."""
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         """The tuned grasp of ``info["object"]`` at ``info["time"]`` (s); float32, shape (3,)."""
-        script = GraspPolicy.for_object(str(info["object"]), self.variant)
+        script = GraspPolicy.for_object(str(info["object"]), self.variant, self.release_s)
         return script.action_at(float(info["time"]))
 
 

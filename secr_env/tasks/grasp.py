@@ -54,22 +54,28 @@ class GraspDesign:
     towards +x)."""
     bend_level: float
     """Normalised bending command the scripted wrap ramps to, in [-1, 1]."""
+    hold_squeeze: float = 0.0
+    """Bending command added once the support is taken away (normalised units, >= 0; the
+    scripted grasp ramps it in over 0.5 s). While the clamp carries the object the arm only
+    cradles it; once the arm carries the object's weight, a firmer wrap keeps the bending
+    servo's jitter from walking it off the arm (docs/grasp-physics.md). 0 for the cylinder:
+    a round object squeezed in a partial curl is pushed out of it."""
 
 
-#: The scripted grasp of every robot family and object, in one table: nominal pose and bending
-#: level, chosen by grid searches over pose and level with the scripted grasp (seeds 1000+,
-#: docs/grasp-physics.md). The SECR cups the object with a partial curl; the CCECR closes its
-#: arc around it.
+#: The scripted grasp of every robot family and object, in one table: nominal pose, bending
+#: level and the squeeze added after release, chosen by grid searches with the scripted grasp
+#: (docs/grasp-physics.md; the squeeze on design seeds 200-239 under command noise). The SECR
+#: cups the object with a partial curl; the CCECR closes its arc around it.
 GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
     "secr": {
-        "box": GraspDesign((0.060, 0.0, 0.405), 0.2),
-        "mouse": GraspDesign((0.060, 0.0, 0.410), 0.2),
-        "duster": GraspDesign((0.060, 0.0, 0.390), 0.2),
+        "box": GraspDesign((0.060, 0.0, 0.405), 0.2, hold_squeeze=0.1),
+        "mouse": GraspDesign((0.060, 0.0, 0.410), 0.2, hold_squeeze=0.1),
+        "duster": GraspDesign((0.060, 0.0, 0.390), 0.2, hold_squeeze=0.1),
         "cylinder": GraspDesign((0.065, 0.0, 0.400), 0.3),
     },
     "ccecr": {
         "box": GraspDesign((0.040, 0.0, 0.430), 0.7),
-        "mouse": GraspDesign((0.050, 0.0, 0.440), 0.6),
+        "mouse": GraspDesign((0.050, 0.0, 0.440), 0.6, hold_squeeze=0.1),
         "duster": GraspDesign((0.040, 0.0, 0.440), 1.0),
         "cylinder": GraspDesign((0.045, 0.0, 0.440), 1.0),
     },
