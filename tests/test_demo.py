@@ -88,7 +88,8 @@ def test_every_policy_implements_the_policy_protocol():
     for p in policies:
         assert isinstance(p, Policy), p
         p.reset()
-        a = p.act(np.zeros(12, np.float32), info)
+        obs_dim = getattr(p, "obs_dim", 12)  # a trained policy reads its env's observation
+        a = p.act(np.zeros(obs_dim, np.float32), info)
         assert a.dtype == np.float32 and a.shape == (3,), p
         assert np.all(np.abs(a) <= 1.0), p
 
