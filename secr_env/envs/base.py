@@ -26,11 +26,14 @@ from secr_env.sim.randomization import (
     draw_factors,
 )
 from secr_env.sim.simulation import SceneHook, Simulation, frame_skip_for
-from secr_env.sim.state import BatchState
+from secr_env.sim.state import BatchState, data_views
 from secr_env.tasks.base import Task
 from secr_env.tasks.observation import ObservationLayout, RobotObservation
 
 _WORLD0 = np.zeros(1, dtype=int)  # the rows of a single environment in the task array code
+_STABLE, _UNSTABLE = np.zeros(1, dtype=bool), np.ones(1, dtype=bool)
+for _flags in (_WORLD0, _STABLE, _UNSTABLE):
+    _flags.flags.writeable = False  # shared by every step: nothing may write into them
 
 
 def has_display() -> bool:
@@ -121,6 +124,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         if not multiccd:
             self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
         self.data = self.sim.data
+        self._data_views = data_views(self.data)  # made once: building views costs
         self.idx = self.sim.idx
         self._randomizer = (
             DomainRandomizer(self.model, self.params.n_joints, self.params.n_disks)
@@ -172,7 +176,7 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
     # --- observation ---------------------------------------------------------------------
     def _state(self) -> BatchState:
         """This world's physics state as the task code reads it (K = 1)."""
-        return BatchState.from_data(self.data)
+        return BatchState.from_data(self.data, self._data_views)
 
     def _robot_obs(self) -> np.ndarray:
         """The robot's observation (:func:`~secr_env.tasks.observation.robot_layout`)."""
@@ -228,8 +232,9 @@ class RollingDiskEnv(gym.Env[np.ndarray, np.ndarray]):
         self.sim.step(self.sim.action_to_angle(a))
         ids = _WORLD0
         state = self._state()
-        unstable = np.array([bool(self.sim.unstable)])
-        changed = self.task.scene_changes(ids[~unstable], state.time)
+        diverged = bool(self.sim.unstable)
+        unstable = _UNSTABLE if diverged else _STABLE
+        changed = self.task.scene_changes(ids[:0] if diverged else ids, state.time)
         if changed.size:
             self.task.apply_scene_change(self.model, self.data)
         obs, reward, terminated, info = self.task.step(

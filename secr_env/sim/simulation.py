@@ -94,8 +94,10 @@ class Simulation:
         self._max_servo_step = params.servo_speed_rad_s * self.control_dt
         self.setpoint_rad = np.zeros(3)
         self.unstable = False
-        # Wrappers of data.warning are views; building them is what costs (20 us each).
-        self._warnings = [self.data.warning[i] for i in range(len(self.data.warning))]
+        # Views of MjData's memory, made once: building a view costs about as much as the
+        # arithmetic on it, and these are read after every physics or control step.
+        self._warning_number = self.data.warning.number  # (mjNWARNING,) counters
+        self._qpos, self._qvel = self.data.qpos, self.data.qvel
         self.reset()
 
     def reset(self) -> None:
@@ -146,23 +148,25 @@ class Simulation:
         """Mark the simulation unstable if ``qpos`` or ``qvel`` holds a NaN or inf; returns
         :attr:`unstable`. (The tail of :meth:`step`, for code that steps the physics itself.)"""
         # A NaN or inf anywhere makes the sums non-finite (one reduction each, no temporaries).
-        if not self.unstable and not math.isfinite(self.data.qpos.sum() + self.data.qvel.sum()):
+        if not self.unstable and not math.isfinite(self._qpos.sum() + self._qvel.sum()):
             self.unstable = True
         return self.unstable
 
     def _warning_count(self) -> int:
-        return int(sum(w.number for w in self._warnings))
+        return int(self._warning_number.sum())
 
     def warning_numbers(self) -> list[int]:
         """MuJoCo's warning counters of this world's ``MjData``, one per warning type."""
-        return [w.number for w in self._warnings]
+        return self._warning_number.tolist()
 
     def set_warning_numbers(self, numbers: list[int]) -> None:
         """Put back counters from :meth:`warning_numbers` (after copying a state in that
         was stepped elsewhere without a warning, so the counters read as after ``mj_step``)."""
-        for w, n in zip(self._warnings, numbers, strict=True):
-            if w.number != n:
-                w.number = n
+        if len(numbers) != self._warning_number.size:
+            raise ValueError(
+                f"invalid numbers of length {len(numbers)}: allowed {self._warning_number.size}"
+            )
+        self._warning_number[:] = numbers
 
     def get_state(self) -> np.ndarray:
         """Integration state (mjSTATE_INTEGRATION, warm start included) + servo set-points."""

@@ -34,7 +34,14 @@ DENSE = (
 _ARRAYS = DENSE[1:]  # the array fields (views of MjData for one world)
 _NO_GEOMS = np.zeros((0, 2), dtype=int)
 _NO_FORCES = np.zeros(0)
-_NO_GEOMS.flags.writeable = _NO_FORCES.flags.writeable = False
+_NO_WORLDS = np.zeros(0, dtype=int)
+_NO_GEOMS.flags.writeable = _NO_FORCES.flags.writeable = _NO_WORLDS.flags.writeable = False
+
+
+def data_views(data: mujoco.MjData) -> dict[str, np.ndarray]:
+    """The array fields of a :class:`BatchState` of one world, as (1, ...) views of
+    ``data``'s memory (they follow every step and reset of that ``MjData``)."""
+    return {name: getattr(data, name)[None] for name in _ARRAYS}
 
 
 @dataclass
@@ -97,8 +104,13 @@ class BatchState:
         )
 
     @classmethod
-    def from_data(cls, data: mujoco.MjData) -> BatchState:
-        """One world (K = 1) from its ``MjData``: contacts from the contact list, no sensors."""
+    def from_data(
+        cls, data: mujoco.MjData, views: dict[str, np.ndarray] | None = None
+    ) -> BatchState:
+        """One world (K = 1) from its ``MjData``: contacts from the contact list, no sensors.
+
+        ``views``: :func:`data_views` of this ``data``, made once by a caller that reads the
+        same ``MjData`` every step (the arrays are views, so they follow the data)."""
         n = data.ncon
         if n:
             c = data.contact
@@ -109,8 +121,8 @@ class BatchState:
             geom, force = _NO_GEOMS, _NO_FORCES
         return cls(
             time=np.array([data.time]),
-            **{name: getattr(data, name)[None] for name in _ARRAYS},
-            contact_world=np.zeros(n, dtype=int),
+            **(views if views is not None else data_views(data)),
+            contact_world=np.zeros(n, dtype=int) if n else _NO_WORLDS,
             contact_geom=geom,
             contact_normal_force=force,
         )

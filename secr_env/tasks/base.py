@@ -176,22 +176,28 @@ class Task:
             A diverged world gets reward 0, no success and no termination (the caller
             truncates its episode).
         """
-        self.prev_action[ids], self.last_action[ids] = self.last_action[ids], actions
+        last = self.last_action[ids]
+        self.prev_action[ids] = last
+        self.last_action[ids] = actions
         self._scene_changed(changed, s)
         m = self._measured(ids, s)
         terms, success, terminated = self._terms(ids, s, m, unstable)
-        change = self.last_action[ids] - self.prev_action[ids]
-        terms["control"] = -self.weights["control"] * (change * change).sum(axis=1)
+        change = self.last_action[ids] - last
+        change *= change
+        terms["control"] = -self.weights["control"] * change.sum(axis=1)
         any_unstable = bool(unstable.any())
+        if any_unstable:
+            success = success & ~unstable
+            terminated = terminated & ~unstable
         reward = np.zeros(len(ids))
-        info = self._common_info(ids, s, unstable, success & ~unstable)
+        info = self._common_info(ids, s, unstable, success)
         for name, key in zip(self.REWARD_TERMS, self._reward_keys, strict=True):
             term = np.where(unstable, 0.0, terms[name]) if any_unstable else terms[name]
-            reward = reward + term
+            reward += term  # in place: the same sums, in the same order, as reward + term
             info[key] = term
         info.update(self._task_info(ids, s, m))
         obs = self._obs(ids, s, setpoints, m, unstable if any_unstable else None)
-        return obs, reward, terminated & ~unstable, info
+        return obs, reward, terminated, info
 
     def observe(
         self, ids: np.ndarray, s: BatchState, setpoints: np.ndarray
@@ -264,17 +270,13 @@ class Task:
         """Observation of worlds ``ids`` (float32), clipped to the layout's bounds; worlds
         ``unstable`` (None: none) have NaN/inf replaced first."""
         n = len(ids)
-        raw = np.empty((n, self._low.size))
         if n == 0:
-            return raw.astype(np.float32)
-        start = 0
-        if self._with_robot:
-            start = self._robot_obs.size
-            self._robot_obs(s, ids, setpoints, m["tension"], out=raw[:, :start])
+            return np.empty((0, self._low.size), dtype=np.float32)
+        cols = self._robot_obs.columns(s, ids, setpoints, m["tension"]) if self._with_robot else []
         for col in self._task_obs(ids, s, m):
-            width = col.size // n
-            raw[:, start : start + width] = col.reshape(n, width)
-            start += width
+            cols.append(col if col.ndim == 2 else col.reshape(n, -1))
+        # one copy of every column, in layout order
+        raw = np.concatenate(cols, axis=1, dtype=np.float64)
         if unstable is not None:
             raw[unstable] = np.nan_to_num(raw[unstable])
         np.maximum(raw, self._low, out=raw)

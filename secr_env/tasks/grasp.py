@@ -348,6 +348,11 @@ class GraspTask(Task):
         # qvel addresses of each object's linear velocity, (4, 3)
         self._obj_qvel3 = np.array([h.qvel for h in handles])[:, None] + np.arange(3)
         self._disk_body = idx.disk_body
+        # The disks as a slice of the body axis where their ids are consecutive (the chain
+        # is generated in order): a slice gathers faster than an index array.
+        first = int(idx.disk_body[0])
+        consecutive = np.array_equal(idx.disk_body, np.arange(first, first + idx.disk_body.size))
+        self._disk_rows = slice(first, first + idx.disk_body.size) if consecutive else None
         self._disk_radius = model.geom_size[model.body_geomadr[idx.disk_body], 0].copy()
         self._max_tension = idx.params.max_tendon_tension_n()
         self._robot_geoms = np.zeros(model.ngeom, dtype=bool)
@@ -479,7 +484,9 @@ class GraspTask(Task):
         pos = s.xpos[ids, body]
         n, force, other = self._contacts(ids, s)
         released = self.released[ids]
-        moved = distance_m(pos, self.release_pos[ids])
+        d = pos - self.release_pos[ids]
+        d *= d
+        moved = np.sqrt(d.sum(axis=1))  # distance_m's arithmetic, without its temporaries
         if not released.all():
             moved = np.where(released, moved, 0.0)
         gap, wrap = self._arm_geometry(ids, s, pos, s.xmat[ids, body])
@@ -507,11 +514,22 @@ class GraspTask(Task):
         centre in the bending plane (world x-z), that the disks within :data:`WRAP_GAP_M` of
         the box span: 0 for one touching disk, pi when the arm cups half the object.
         """
-        rel = s.xpos[ids[:, None], self._disk_body] - pos[:, None, :]  # (n, N, 3)
+        # (n, N, 3), a fresh array; every step below works in place in it (the same
+        # arithmetic as out-of-place, without the temporaries: each costs microseconds here)
+        rel = (
+            s.xpos[ids, self._disk_rows]
+            if self._disk_rows is not None
+            else s.xpos[ids[:, None], self._disk_body]
+        )
+        rel -= pos[:, None, :]
         # in the object's frame: R^T (c - p) per disk, R the body's row-major xmat
         local = rel @ xmat.reshape(-1, 3, 3)
-        outside = np.maximum(np.abs(local) - self.half_extents[ids][:, None, :], 0.0)
-        rim = np.sqrt((outside * outside).sum(axis=-1)) - self._disk_radius
+        np.abs(local, out=local)
+        local -= self.half_extents[ids][:, None, :]
+        np.maximum(local, 0.0, out=local)  # how far outside the box, per axis
+        local *= local
+        rim = np.sqrt(local.sum(axis=-1))
+        rim -= self._disk_radius
         gap = np.maximum(rim.min(axis=1), 0.0)
         near = rim <= WRAP_GAP_M
         if not near.any():
@@ -519,13 +537,17 @@ class GraspTask(Task):
         angle = np.arctan2(rel[..., 2], rel[..., 0])  # (n, N), in the x-z plane
         # Angles relative to the base disk's, unwrapped along the arm (its disks are a chain,
         # so consecutive near disks are less than pi apart).
-        steps = (angle[:, 1:] - angle[:, :-1] + math.pi) % (2.0 * math.pi) - math.pi
+        steps = angle[:, 1:] - angle[:, :-1]
+        steps += math.pi
+        steps %= 2.0 * math.pi
+        steps -= math.pi
         along = np.zeros(angle.shape)
         np.cumsum(steps, axis=1, out=along[:, 1:])
         lo = np.where(near, along, np.inf).min(axis=1)
         hi = np.where(near, along, -np.inf).max(axis=1)
-        wrap = np.where(near.any(axis=1), hi - lo, 0.0)
-        return gap, np.minimum(wrap, 2.0 * math.pi)
+        # a world with no near disk has hi - lo = -inf: its wrap is 0
+        wrap = np.maximum(hi - lo, 0.0)
+        return gap, np.minimum(wrap, 2.0 * math.pi, out=wrap)
 
     def _terms(
         self, ids: np.ndarray, s: BatchState, m: dict[str, Any], unstable: np.ndarray

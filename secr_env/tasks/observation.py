@@ -145,23 +145,48 @@ class RobotObservation:
     def __init__(self, idx: RobotIndex, nq: int, nv: int, servo_range_rad: np.ndarray) -> None:
         na = idx.hinge_a_qpos.size
         nj = idx.slide_qpos.size
-        # Rolling angles and contraction (and their rates) are linear in qpos (qvel): one
-        # matrix product each instead of a dozen gathers. Each row has at most two ones, so
-        # the product is the exact sum whatever order BLAS adds in (K = 1 gives K's bits).
-        qmap = np.zeros((nq, na + nj))
-        vmap = np.zeros((nv, na + nj))
+        # Rolling angles, their rates, contraction and its rate (the first four fields, in
+        # that order) are linear in [qpos, qvel]: one matrix product instead of a dozen
+        # gathers. Each column has at most two ones, so the product is the exact sum whatever
+        # order BLAS adds in (K = 1 gives K's bits).
+        qv = np.zeros((nq + nv, 2 * (na + nj)))
         cols = np.arange(na)
-        qmap[idx.hinge_a_qpos.ravel(), cols] = 1.0
-        qmap[idx.hinge_b_qpos.ravel(), cols] = 1.0
-        vmap[idx.hinge_a_dof.ravel(), cols] = 1.0
-        vmap[idx.hinge_b_dof.ravel(), cols] = 1.0
-        qmap[idx.slide_qpos, na + np.arange(nj)] = -1.0
-        vmap[idx.slide_dof, na + np.arange(nj)] = -1.0
-        self._qmap, self._vmap, self._na, self._nc = qmap, vmap, na, nj
+        qv[idx.hinge_a_qpos.ravel(), cols] = 1.0
+        qv[idx.hinge_b_qpos.ravel(), cols] = 1.0
+        qv[nq + idx.hinge_a_dof.ravel(), na + cols] = 1.0
+        qv[nq + idx.hinge_b_dof.ravel(), na + cols] = 1.0
+        qv[idx.slide_qpos, 2 * na + np.arange(nj)] = -1.0
+        qv[nq + idx.slide_dof, 2 * na + nj + np.arange(nj)] = -1.0
+        self._qvmap, self._nq = qv, nq
         #: Width of the robot observation (:func:`robot_layout`).
         self.size = 2 * (na + nj) + 15
         self._idx = idx
         self._setpoint_scale = 2.0 / np.asarray(servo_range_rad, dtype=float)
+
+    def columns(
+        self,
+        s: BatchState,
+        ids: np.ndarray | slice,
+        setpoints_rad: np.ndarray,
+        tension_n: np.ndarray | None = None,
+    ) -> list[np.ndarray]:
+        """The robot observation of worlds ``ids`` as float64 blocks (n, width), in
+        :func:`robot_layout` order; their widths add up to :attr:`size`. Arguments as for
+        :meth:`__call__`."""
+        idx = self._idx
+        if tension_n is None:
+            tension_n = idx.tensions_from_forces(s.actuator_force[ids])
+        state = np.concatenate((s.qpos[ids], s.qvel[ids]), axis=1)
+        setpoint = self._setpoint_scale * setpoints_rad
+        setpoint -= 1.0
+        return [
+            state @ self._qvmap,
+            s.ten_length[ids][:, idx.tendon],
+            setpoint,
+            tension_n,
+            s.site_xpos[ids, idx.tip_site],
+            s.site_xmat[ids, idx.tip_site, 2::3],
+        ]
 
     def __call__(
         self,
@@ -180,23 +205,4 @@ class RobotObservation:
             tension_n: their tendon tensions (N, (n, 3)) if already computed.
             out: write into these columns (n, len(robot_layout)) and return them.
         """
-        idx = self._idx
-        if tension_n is None:
-            tension_n = idx.tensions_from_forces(s.actuator_force[ids])
-        q = s.qpos[ids] @ self._qmap
-        v = s.qvel[ids] @ self._vmap
-        if out is None:
-            out = np.empty((q.shape[0], self.size))
-        na, nc = self._na, self._nc
-        out[:, :na] = q[:, :na]
-        out[:, na : 2 * na] = v[:, :na]
-        c = 2 * na
-        out[:, c : c + nc] = q[:, na:]
-        out[:, c + nc : c + 2 * nc] = v[:, na:]
-        c += 2 * nc
-        out[:, c : c + 3] = s.ten_length[ids][:, idx.tendon]
-        out[:, c + 3 : c + 6] = self._setpoint_scale * setpoints_rad - 1.0
-        out[:, c + 6 : c + 9] = tension_n
-        out[:, c + 9 : c + 12] = s.site_xpos[ids, idx.tip_site]
-        out[:, c + 12 : c + 15] = s.site_xmat[ids, idx.tip_site, 2::3]
-        return out
+        return np.concatenate(self.columns(s, ids, setpoints_rad, tension_n), axis=1, out=out)
