@@ -188,6 +188,22 @@ def test_forced_divergence_is_detected_and_flagged():
     assert np.all(np.isfinite(obs)) and e.observation_space.contains(obs)
 
 
+def test_warning_counters_are_read_from_and_written_to_the_data():
+    """The simulation reads MuJoCo's warning counters through one view of ``MjData``: a
+    warning raised by a step is seen, and counters put back land in the data itself."""
+    e = gym.make("SECR-Bend-v0")
+    e.reset(seed=0)
+    sim = e.unwrapped.sim
+    assert sim.warning_numbers() == [0] * len(sim.data.warning)
+    sim.data.qvel[:] = 1e12
+    assert sim.step(sim.action_to_angle(np.zeros(3)))  # diverged
+    assert sum(sim.warning_numbers()) >= 1
+    sim.set_warning_numbers([3] + [0] * (len(sim.data.warning) - 1))
+    assert sim.data.warning[0].number == 3 and sum(sim.warning_numbers()) == 3
+    with pytest.raises(ValueError, match="numbers"):
+        sim.set_warning_numbers([0])
+
+
 def test_invalid_robot_kwargs_raise():
     with pytest.raises(ValueError, match="k="):
         gym.make("SECR-Bend-v0", robot={"k": 2.0})
