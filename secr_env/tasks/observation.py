@@ -157,7 +157,7 @@ class RobotObservation:
         qv[nq + idx.hinge_b_dof.ravel(), na + cols] = 1.0
         qv[idx.slide_qpos, 2 * na + np.arange(nj)] = -1.0
         qv[nq + idx.slide_dof, 2 * na + nj + np.arange(nj)] = -1.0
-        self._qvmap, self._nq = qv, nq
+        self._qvmap = qv
         #: Width of the robot observation (:func:`robot_layout`).
         self.size = 2 * (na + nj) + 15
         self._idx = idx
