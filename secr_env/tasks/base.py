@@ -37,8 +37,9 @@ def distance_m(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     A row-wise formula rather than ``np.linalg.norm``, whose single-vector path goes through
     BLAS ``dot`` and can round differently from a batch.
     """
-    d = np.asarray(a, dtype=float) - b
-    return np.sqrt((d * d).sum(axis=-1))
+    d = np.asarray(a, dtype=float) - b  # a fresh array: squared in place
+    d *= d
+    return np.sqrt(d.sum(axis=-1))
 
 
 class Task:

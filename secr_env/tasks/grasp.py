@@ -348,11 +348,6 @@ class GraspTask(Task):
         # qvel addresses of each object's linear velocity, (4, 3)
         self._obj_qvel3 = np.array([h.qvel for h in handles])[:, None] + np.arange(3)
         self._disk_body = idx.disk_body
-        # The disks as a slice of the body axis where their ids are consecutive (the chain
-        # is generated in order): a slice gathers faster than an index array.
-        first = int(idx.disk_body[0])
-        consecutive = np.array_equal(idx.disk_body, np.arange(first, first + idx.disk_body.size))
-        self._disk_rows = slice(first, first + idx.disk_body.size) if consecutive else None
         self._disk_radius = model.geom_size[model.body_geomadr[idx.disk_body], 0].copy()
         self._max_tension = idx.params.max_tendon_tension_n()
         self._robot_geoms = np.zeros(model.ngeom, dtype=bool)
@@ -484,9 +479,7 @@ class GraspTask(Task):
         pos = s.xpos[ids, body]
         n, force, other = self._contacts(ids, s)
         released = self.released[ids]
-        d = pos - self.release_pos[ids]
-        d *= d
-        moved = np.sqrt(d.sum(axis=1))  # distance_m's arithmetic, without its temporaries
+        moved = distance_m(pos, self.release_pos[ids])
         if not released.all():
             moved = np.where(released, moved, 0.0)
         gap, wrap = self._arm_geometry(ids, s, pos, s.xmat[ids, body])
@@ -516,11 +509,7 @@ class GraspTask(Task):
         """
         # (n, N, 3), a fresh array; every step below works in place in it (the same
         # arithmetic as out-of-place, without the temporaries: each costs microseconds here)
-        rel = (
-            s.xpos[ids, self._disk_rows]
-            if self._disk_rows is not None
-            else s.xpos[ids[:, None], self._disk_body]
-        )
+        rel = s.xpos[ids[:, None], self._disk_body]
         rel -= pos[:, None, :]
         # in the object's frame: R^T (c - p) per disk, R the body's row-major xmat
         local = rel @ xmat.reshape(-1, 3, 3)
