@@ -3,8 +3,10 @@
 For one robot (``--env``), stiffness law (``--law``) and object, every cell of the grid
 (object centre ``x`` and ``z`` in m, world frame, y = 0; bend ``level`` in [-1, 1]) runs the
 open-loop grasp (:class:`secr_env.policies.GraspPolicy` with that level) on seeds
-``--seed .. --seed + N - 1`` and counts the objects held at the end. Prints one line per cell
-and the best cells; ``--json`` writes them all (atomically).
+``--seed .. --seed + N - 1`` (default 200: design seeds, apart from the held-out seeds
+1000-1099) and counts the objects held at the end. Cells whose object would start inside the
+arm are skipped. Prints one line per cell and the best cells; ``--json`` writes them all
+(atomically).
 
     PYTHONPATH=. python benchmarks/grasp_design_grid.py --env SECR-Grasp-v0 --law material \\
         --object box --x 0.05,0.06,0.07 --z 0.30,0.33,0.36,0.39 --levels 0,0.2,0.4,0.6 \\
@@ -45,7 +47,11 @@ def run_grid(
         for x, z, level in itertools.product(xs, zs, levels):
             task.nominal[obj] = (x, 0.0, z)
             policy = GraspPolicy(level=level)
-            held = sum(run_episode(env, policy, seed=seed + i).success for i in range(episodes))
+            try:
+                held = sum(run_episode(env, policy, seed=seed + i).success for i in range(episodes))
+            except ValueError:  # the object would start inside the arm
+                print(f"{obj} x {x:.3f} z {z:.3f}: starts inside the arm, not run", flush=True)
+                continue
             rows.append({"x_m": x, "z_m": z, "level": level, "held": held, "episodes": episodes})
             print(f"{obj} x {x:.3f} z {z:.3f} level {level:+.2f}: {held}/{episodes}", flush=True)
     finally:
@@ -66,7 +72,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--z", default="0.33,0.36,0.39", help="object centre z values, m")
     ap.add_argument("--levels", default="0,0.2,0.4", help="bend levels in [-1, 1]")
     ap.add_argument("--episodes", type=int, default=4)
-    ap.add_argument("--seed", type=int, default=1000)
+    # design seeds, apart from the held-out seeds 1000-1099 that the robustness tables use
+    ap.add_argument("--seed", type=int, default=200)
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
     try:

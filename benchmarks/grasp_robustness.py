@@ -10,7 +10,8 @@ object (:class:`secr_env.policies.ClosedLoopGraspPolicy`). Conditions:
   [-1, 1]; the noise of episode ``seed`` comes from ``np.random.default_rng([12345, seed])``,
   so every model variant sees the same noise;
 * ``offset=AXIS:D``: the object's nominal pose moved by ``D`` metres along world ``AXIS``
-  (x, y or z) before the usual +-3 mm randomisation.
+  (x, y or z) before the usual +-3 mm randomisation. A seed whose start would overlap the
+  arm (the environment refuses it) is counted as an invalid start and left out of the rate.
 
 Also reported per condition: the fraction of contact steps of the hold phase at the friction
 cone's limit (``cone_limit``, robot-object contacts whose friction uses > 95 % of the
@@ -80,11 +81,15 @@ def run_cell(
         off["xyz".index(axis)] = d
         options = {"object_offset_m": off}
     script: Policy = GRASP_POLICIES[policy](variant)
-    held, at_limit, contact_steps = 0, 0, 0
+    held, at_limit, contact_steps, invalid = 0, 0, 0, 0
     f6 = np.zeros(6)
     for i in range(episodes):
         rng = np.random.default_rng([NOISE_SEED, seed + i])
-        obs, info = env.reset(seed=seed + i, options=options)
+        try:
+            obs, info = env.reset(seed=seed + i, options=options)
+        except ValueError:  # an offset that starts the object inside the arm: no grasp
+            invalid += 1
+            continue
         script.reset()
         done = False
         while not done:
@@ -101,7 +106,8 @@ def run_cell(
                         contact_steps += 1
                         at_limit += _cone_usage(u.model, u.data, k, f6) > CONE_LIMIT
         held += bool(info["is_success"])
-    lo, hi = wilson_interval(held, episodes)
+    valid = episodes - invalid
+    lo, hi = wilson_interval(held, valid) if valid else (float("nan"), float("nan"))
     out = {
         "env": env_id,
         "object": obj,
@@ -109,8 +115,9 @@ def run_cell(
         "offset": None if offset is None else f"{offset[0]}:{offset[1]:+g}",
         "policy": policy,
         "held": held,
-        "episodes": episodes,
-        "rate": held / episodes,
+        "episodes": valid,
+        "invalid_starts": invalid,
+        "rate": held / valid if valid else None,
         "ci95": [lo, hi],
     }
     if cone:
@@ -172,6 +179,8 @@ def main(argv: list[str] | None = None) -> int:
     for r in results:
         cone = r.get("cone_limit_fraction")
         extra = f"  cone-limit {cone:.3f}" if cone is not None else ""
+        if r["invalid_starts"]:
+            extra += f"  ({r['invalid_starts']} starts inside the arm, not run)"
         print(
             f"{r['env']:16s} {r['object']:9s} noise {r['noise']:<5g} offset {r['offset'] or '-':9s}"
             f" {r['held']:3d}/{r['episodes']}  [{r['ci95'][0]:.2f}, {r['ci95'][1]:.2f}]{extra}"

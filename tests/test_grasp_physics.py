@@ -49,30 +49,17 @@ def test_held_object_at_rest_barely_penetrates_the_arm(obj):
     assert max(depth) < 5e-4
 
 
-_LIGHT_WRAP = pytest.mark.xfail(
-    strict=True,
-    reason="the CCECR mouse's light wrap (level 0.6) touches the clamped mouse on 23 % of the "
-    "noisy steps against 100 % without noise; it still holds 0.88 after release at std 0.1 "
-    "(docs/grasp-physics.md)",
-)
-
-
 @pytest.mark.parametrize(
-    "env_id, obj",
-    [
-        pytest.param(e, o, marks=_LIGHT_WRAP if (e, o) == ("CCECR-Grasp-v0", "mouse") else ())
-        for e in ("SECR-Grasp-v0", "CCECR-Grasp-v0")
-        for o in OBJECTS
-    ],
+    "env_id, obj", [(e, o) for e in ("SECR-Grasp-v0", "CCECR-Grasp-v0") for o in OBJECTS]
 )
 def test_clamped_wrapped_object_does_not_creep_under_noise(env_id, obj):
     """A clamped object under a static wrap, then 10 s of command noise std 0.1 on the bend
     servo: the object moves < 1 mm, and the noise does not kick the arm off it: the arm
     touches it on at least half as many steps as in 1 s of the same wrap without noise. The
     shipped ideal servo kicked the arm off a clamped box (in contact 14 % of the time at noise
-    0.01). Measured: the object moves 0.05-0.26 mm. (A cradling wrap, such as the CCECR
-    mouse's, touches the clamped object only part of the time even without noise: the object
-    settles onto it after release.)"""
+    0.01). Measured: the object moves 0.02-0.15 mm, the arm touches it on 72-94 % of the noisy
+    steps (100 % without noise). (The CCECR mouse's earlier design, which started the mouse
+    inside the arm, touched it on 23 % of the noisy steps and failed here.)"""
     variant = "ccecr" if env_id.startswith("CCECR") else "secr"
     env = gym.make(env_id, object=obj, grasp_time_s=15.0, max_episode_steps=2000)
     u = env.unwrapped

@@ -4,6 +4,7 @@ import math
 from types import SimpleNamespace
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 
@@ -158,3 +159,45 @@ def test_closed_loop_grasp_steers_towards_the_object():
     for bad in (0.0, -0.01, float("nan")):
         with pytest.raises(ValueError, match="steer_m"):
             ClosedLoopGraspPolicy("secr", steer_m=bad)
+
+
+@pytest.mark.parametrize("env_id", ["SECR-Grasp-v0", "CCECR-Grasp-v0"])
+def test_every_design_starts_clear_of_the_arm_under_every_draw(env_id):
+    """At the randomisation's worst corners (3 mm towards the arm and along y and z, 10 %
+    larger) every object of ``GRASP_DESIGNS`` starts clear of the straight arm: a start inside
+    it would be pushed out by the full contact stiffness and, held by the clamp, load the arm
+    (the earlier CCECR designs started 0-5 mm inside it, up to 11 mm under randomisation)."""
+    from secr_env.tasks.grasp import (
+        GRASP_DESIGNS,
+        POS_NOISE_M,
+        SIZE_RANGE,
+        configure_objects,
+        start_clearance_m,
+    )
+
+    env = gym.make(env_id, randomize=False)
+    u = env.unwrapped
+    env.reset(seed=0)
+    task = u.task
+    for obj, design in GRASP_DESIGNS[u.params.family].items():
+        scale = 1.0 if obj == "mouse" else SIZE_RANGE[1]
+        worst = np.inf
+        for dy, dz in ((-1, -1), (-1, 1), (1, -1), (1, 1)):
+            pos = np.array(design.pos_m) + POS_NOISE_M * [-1, dy, dz]
+            configure_objects(u.model, u.data, u.objects, obj, pos, scale, 1.0)
+            mujoco.mj_kinematics(u.model, u.data)
+            d = start_clearance_m(u.model, u.data, task._disk_geoms, u.objects[obj].geom)
+            worst = min(worst, d)
+        assert worst > 0.0, (obj, worst)
+    env.close()
+
+
+def test_a_start_inside_the_arm_is_refused():
+    """An offset that puts the object into the arm is a clear error naming the options; the
+    same environment then resets normally."""
+    env = gym.make("SECR-Grasp-v0", object="box", randomize=False)
+    with pytest.raises(ValueError, match=r"object_offset_m.*inside the arm"):
+        env.reset(seed=0, options={"object_offset_m": [-0.02, 0.0, 0.0]})
+    _, info = env.reset(seed=0)
+    assert info["arm_gap"] > 0.0
+    env.close()

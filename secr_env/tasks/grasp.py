@@ -64,8 +64,10 @@ class GraspDesign:
 
 #: The scripted grasp of every robot family and object, in one table: nominal pose, bending
 #: level and the squeeze added after release, chosen by grid searches with the scripted grasp
-#: (docs/grasp-physics.md; the squeeze on design seeds 200-239 under command noise). The SECR
-#: cups the object with a partial curl; the CCECR closes its arc around it.
+#: on design seeds (docs/grasp-physics.md; the squeeze on design seeds 200-239 under command
+#: noise). The SECR cups the object with a partial curl; the CCECR closes its arc around it.
+#: Every object starts clear of the straight arm under every randomised draw (tested): a start
+#: inside the arm is refused at reset (:func:`start_clearance_m`).
 GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
     "secr": {
         "box": GraspDesign((0.060, 0.0, 0.405), 0.2, hold_squeeze=0.1),
@@ -74,10 +76,10 @@ GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
         "cylinder": GraspDesign((0.065, 0.0, 0.400), 0.3),
     },
     "ccecr": {
-        "box": GraspDesign((0.040, 0.0, 0.430), 0.7),
-        "mouse": GraspDesign((0.050, 0.0, 0.440), 0.6, hold_squeeze=0.1),
-        "duster": GraspDesign((0.040, 0.0, 0.440), 1.0),
-        "cylinder": GraspDesign((0.045, 0.0, 0.440), 1.0),
+        "box": GraspDesign((0.0575, 0.0, 0.430), 0.6),
+        "mouse": GraspDesign((0.0575, 0.0, 0.430), 0.6, hold_squeeze=0.1),
+        "duster": GraspDesign((0.0575, 0.0, 0.430), 0.8),
+        "cylinder": GraspDesign((0.0575, 0.0, 0.430), 0.8),
     },
 }
 
@@ -205,6 +207,26 @@ def add_contact_sensors(spec: mujoco.MjSpec) -> None:
             else:
                 s.intprm[0], s.intprm[2] = found, 1
             s.intprm[1] = 0  # no reduction: contacts in MuJoCo's order
+
+
+def start_clearance_m(
+    model: mujoco.MjModel, data: mujoco.MjData, disk_geoms: np.ndarray, geom: int
+) -> float:
+    """Smallest signed distance (m) between object geom ``geom`` and the arm's disk geoms
+    ``disk_geoms``, from ``data``'s current geom poses; negative where they overlap, capped
+    at :data:`CLEARANCE_MAX_M`.
+
+    A start pose inside the arm is no grasp: MuJoCo pushes the two apart with the full
+    contact stiffness, and the support held the object against a bent, loaded arm that threw
+    it at release (docs/grasp-physics.md).
+    """
+    return min(
+        mujoco.mj_geomDistance(model, data, int(g), geom, CLEARANCE_MAX_M, None) for g in disk_geoms
+    )
+
+
+#: Distances beyond this (m) are not resolved by :func:`start_clearance_m`.
+CLEARANCE_MAX_M = 0.05
 
 
 def release_support(data: mujoco.MjData, objects: dict[str, ObjectHandles]) -> None:
@@ -351,7 +373,8 @@ class GraspTask(Task):
         self._disk_radius = model.geom_size[model.body_geomadr[idx.disk_body], 0].copy()
         self._max_tension = idx.params.max_tendon_tension_n()
         self._robot_geoms = np.zeros(model.ngeom, dtype=bool)
-        self._robot_geoms[model.body_geomadr[idx.disk_body]] = True
+        self._disk_geoms = model.body_geomadr[idx.disk_body]
+        self._robot_geoms[self._disk_geoms] = True
 
         def sensor_adr(partner: str) -> np.ndarray:
             names = [nm.object_contact_sensor(n, partner) for n in OBJECTS]
@@ -423,6 +446,11 @@ class GraspTask(Task):
         face towards the arm and its top stay where the nominal object has them (a size study
         then varies the size, not the arm's reach). The mouse is a mesh: its ``size_scale``
         must be 1 (ValueError).
+
+        Raises:
+            ValueError: the object would start inside the arm's straight rest pose (an offset
+                or a size that puts it there; the designs of ``GRASP_DESIGNS`` start clear of
+                it under every randomised draw).
         """
         super().reset_world(i, model, data, rng, options)
         options = options or {}
@@ -448,6 +476,16 @@ class GraspTask(Task):
         if "mass_scale" in options:
             mass_scale = float(options["mass_scale"])
         configure_objects(model, data, self.objects, active, pos, size_scale, mass_scale)
+        mujoco.mj_kinematics(model, data)  # the rest pose's geoms, for the clearance below
+        clearance = start_clearance_m(model, data, self._disk_geoms, self.objects[active].geom)
+        if clearance < 0.0:
+            given = {k: options[k] for k in ("object_offset_m", "size_scale") if k in options}
+            raise ValueError(
+                f"invalid start pose{f' (reset options {given})' if given else ''}: the "
+                f"{active} at {np.round(pos, 4).tolist()} m starts {-clearance * 1e3:.1f} mm "
+                "inside the arm's straight rest pose; allowed: poses that leave it clear of "
+                "the arm"
+            )
         self.active[i] = OBJECTS.index(active)
         self.start_pos[i] = pos
         self.half_extents[i] = object_half_extents(model, self.objects[active])
