@@ -81,6 +81,9 @@ def run_cell(
         off["xyz".index(axis)] = d
         options = {"object_offset_m": off}
     script: Policy = GRASP_POLICIES[policy](variant)
+    # A plain first reset: gymnasium's passive env checker breaks (TypeError at the next step)
+    # when the first reset of an env raises, as an invalid offset's does. Seeded resets follow.
+    env.reset(seed=seed)
     held, at_limit, contact_steps, invalid = 0, 0, 0, 0
     f6 = np.zeros(6)
     for i in range(episodes):

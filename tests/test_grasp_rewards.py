@@ -161,7 +161,9 @@ def test_closed_loop_grasp_steers_towards_the_object():
             ClosedLoopGraspPolicy("secr", steer_m=bad)
 
 
-@pytest.mark.parametrize("env_id", ["SECR-Grasp-v0", "CCECR-Grasp-v0"])
+@pytest.mark.parametrize(
+    "env_id", ["SECR-Grasp-v0", "CCECR-Grasp-v0", "SECRPlanar-Grasp-v0", "CCECRPlanar-Grasp-v0"]
+)
 def test_every_design_starts_clear_of_the_arm_under_every_draw(env_id):
     """At the randomisation's worst corners (3 mm towards the arm and along y and z, 10 %
     larger) every object of ``GRASP_DESIGNS`` starts clear of the straight arm: a start inside
@@ -194,10 +196,14 @@ def test_every_design_starts_clear_of_the_arm_under_every_draw(env_id):
 
 def test_a_start_inside_the_arm_is_refused():
     """An offset that puts the object into the arm is a clear error naming the options; the
-    same environment then resets normally."""
+    same environment then resets and steps normally. (The env is reset once first: gymnasium's
+    passive checker cannot step an env whose very first reset raised.)"""
     env = gym.make("SECR-Grasp-v0", object="box", randomize=False)
+    env.reset(seed=0)
     with pytest.raises(ValueError, match=r"object_offset_m.*inside the arm"):
         env.reset(seed=0, options={"object_offset_m": [-0.02, 0.0, 0.0]})
-    _, info = env.reset(seed=0)
+    _, info = env.reset(seed=0, options={"object_offset_m": [0.01, 0.0, 0.0]})
     assert info["arm_gap"] > 0.0
+    _, _, term, trunc, info = env.step(np.zeros(3, dtype=np.float32))
+    assert not (term or trunc) and info["arm_gap"] > 0.0
     env.close()
