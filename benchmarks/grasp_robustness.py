@@ -43,7 +43,7 @@ from secr_env.training.evaluation import wilson_interval
 
 NOISE_SEED = 12345
 CONE_LIMIT = 0.95
-#: ``--policy`` values: the scripted grasp policy of a robot family.
+#: ``--policy`` values: the scripted grasp policy of a robot (its ``GRASP_DESIGNS`` rows).
 GRASP_POLICIES = {"open-loop": TunedGraspPolicy, "closed-loop": ClosedLoopGraspPolicy}
 
 
@@ -73,14 +73,13 @@ def run_cell(
     """Success count of the scripted grasp in one condition (see the module docstring)."""
     env = gym.make(env_id, object=obj, **env_kwargs)
     u = env.unwrapped
-    variant = u.params.family
     options = None
     if offset is not None:
         axis, d = offset
         off = np.zeros(3)
         off["xyz".index(axis)] = d
         options = {"object_offset_m": off}
-    script: Policy = GRASP_POLICIES[policy](variant)
+    script: Policy = GRASP_POLICIES[policy].for_env(env)  # the robot's designs, release time
     # A plain first reset: gymnasium's passive env checker breaks (TypeError at the next step)
     # when the first reset of an env raises, as an invalid offset's does. Seeded resets follow.
     env.reset(seed=seed)

@@ -207,3 +207,18 @@ def test_a_start_inside_the_arm_is_refused():
     _, _, term, trunc, info = env.step(np.zeros(3, dtype=np.float32))
     assert not (term or trunc) and info["arm_gap"] > 0.0
     env.close()
+
+
+def test_the_fast_ccecr_model_has_its_own_designs():
+    """The fast CCECR model's grasp reads its own rows of ``GRASP_DESIGNS`` (poses and levels),
+    every other robot its family's."""
+    from secr_env.policies import TunedGraspPolicy
+    from secr_env.tasks.grasp import GRASP_DESIGNS, design_key
+
+    fast = gym.make("CCECRPlanar-Grasp-v0")
+    assert design_key(fast.unwrapped.params) == "ccecr_planar"
+    assert TunedGraspPolicy.for_env(fast).variant == "ccecr_planar"
+    want = {o: d.pos_m for o, d in GRASP_DESIGNS["ccecr_planar"].items()}
+    assert fast.unwrapped.task.nominal == want
+    for env_id, key in (("CCECR-Grasp-v0", "ccecr"), ("SECRPlanar-Grasp-v0", "secr")):
+        assert design_key(gym.make(env_id).unwrapped.params) == key

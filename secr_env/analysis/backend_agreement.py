@@ -23,6 +23,7 @@ import numpy as np
 from secr_env._checks import check_int
 from secr_env.envs.grasp import GraspEnv
 from secr_env.policies.scripted import GraspPolicy
+from secr_env.tasks.grasp import design_key
 from secr_env.vector import BatchedVectorEnv
 
 if TYPE_CHECKING:
@@ -146,7 +147,7 @@ def measure_agreement(
         for i, r in enumerate(refs):
             r.reset(seed=seed + i)
         vec.reset(seed=seed)
-        variant = cast(GraspEnv, refs[0].unwrapped).params.family
+        variant = design_key(cast(GraspEnv, refs[0].unwrapped).params)
         policies = [
             GraspPolicy.for_object(cast(GraspEnv, r.unwrapped).active, variant) for r in refs
         ]

@@ -16,6 +16,7 @@ from secr_env.tasks.grasp import (
     OBJECTS,
     OBSERVATIONS,
     GraspTask,
+    design_key,
 )
 
 __all__ = ["HELD_MAX_DISPLACEMENT_M", "MAX_CONTACTS", "OBSERVATIONS", "GraspEnv"]
@@ -132,7 +133,7 @@ class GraspEnv(RollingDiskEnv):
         return {**(options or {}), "mass_scale": factor}
 
     def _make_task(self) -> GraspTask:
-        designs = GRASP_DESIGNS[self.params.family]
+        designs = GRASP_DESIGNS[design_key(self.params)]
         return GraspTask(
             self.model,
             self.idx,

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from secr_env._checks import check_int, check_real
-from secr_env.tasks.grasp import GRASP_DESIGNS
+from secr_env.tasks.grasp import GRASP_DESIGNS, design_key
 
 REST = -1.0
 
@@ -137,8 +137,9 @@ class GraspPolicy(ScriptedPolicy):
 
     @classmethod
     def for_object(cls, obj: str, variant: str = "secr", release_s: float = 3.0) -> GraspPolicy:
-        """The tuned policy for ``obj`` on robot ``variant`` ("secr" or "ccecr"), for an
-        environment that takes the support away at ``release_s`` (s, its ``grasp_time_s``)."""
+        """The tuned policy for ``obj`` on robot ``variant`` (a key of ``GRASP_DESIGNS``:
+        "secr", "ccecr" or "ccecr_planar"), for an environment that takes the support away at
+        ``release_s`` (s, its ``grasp_time_s``)."""
         if variant not in GRASP_DESIGNS:
             raise ValueError(f"invalid variant={variant!r}: allowed {sorted(GRASP_DESIGNS)}")
         if obj not in GRASP_DESIGNS[variant]:
@@ -162,7 +163,8 @@ class TunedGraspPolicy:
     at every step), so one instance runs episodes with a random object. Stateless.
 
     Args:
-        variant: robot family, ``"secr"`` or ``"ccecr"`` (see :meth:`for_env`).
+        variant: a key of ``GRASP_DESIGNS``: robot family ``"secr"`` or ``"ccecr"``, or
+            ``"ccecr_planar"`` (the fast CCECR model's own designs; see :meth:`for_env`).
         release_s: when the environment takes the support away (s, its ``grasp_time_s``),
             where the squeeze after release starts (:class:`GraspPolicy`).
     """
@@ -181,7 +183,7 @@ class TunedGraspPolicy:
         """The policy for the robot and release time of grasp environment ``env`` (a
         gymnasium env)."""
         u = env.unwrapped
-        return cls(u.params.family, release_s=float(u.grasp_time_s))
+        return cls(design_key(u.params), release_s=float(u.grasp_time_s))
 
     def reset(self) -> None:
         """Nothing to reset (the object is read from every step's ``info``)."""
@@ -208,7 +210,7 @@ class ClosedLoopGraspPolicy(TunedGraspPolicy):
     ``docs/grasp-physics.md``).
 
     Args:
-        variant: robot family, ``"secr"`` or ``"ccecr"``.
+        variant: a key of ``GRASP_DESIGNS`` (as :class:`TunedGraspPolicy`).
         steer_m: object offset (m) that commands one contraction servo's full travel (> 0).
     """
 

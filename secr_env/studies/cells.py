@@ -122,6 +122,7 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
     import secr_env  # noqa: F401  (registers the ids)
     from secr_env.envs.registration import env_id
     from secr_env.policies import ClosedLoopGraspPolicy, ContactWrapPolicy, run_episode
+    from secr_env.tasks.grasp import design_key
 
     settings, robot, policy_kw = _checked("grasp", inputs)
     controller = settings["controller"]
@@ -146,7 +147,7 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
         if controller == "contact_wrap":
             policy = ContactWrapPolicy(**policy_kw)
         elif controller == "tuned":
-            policy = ClosedLoopGraspPolicy(u.params.family)
+            policy = ClosedLoopGraspPolicy(design_key(u.params))
         else:
             policy = actor
         peak = [0.0]

@@ -36,7 +36,8 @@ from secr_env.sim.state import BatchState
 from secr_env.tasks.base import Task, distance_m
 from secr_env.tasks.observation import ObservationLayout, field
 
-__all__ = ["GraspTask", "distance_m", "robot_family"]  # and the constants and helpers below
+# and the constants and helpers below
+__all__ = ["GraspTask", "design_key", "distance_m", "robot_family"]
 
 OBJECTS = ("box", "mouse", "duster", "cylinder")
 MASS_RANGE = (0.8, 1.2)
@@ -81,7 +82,21 @@ GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
         "duster": GraspDesign((0.0575, 0.0, 0.430), 0.8),
         "cylinder": GraspDesign((0.0575, 0.0, 0.430), 0.8),
     },
+    # The fast model's CCECR (one rolling axis, no slides): the full model's table but the
+    # duster's level, which held it 54 of 100 there (level 0.7: 6/6 on design seeds).
+    "ccecr_planar": {
+        "box": GraspDesign((0.0575, 0.0, 0.430), 0.6),
+        "mouse": GraspDesign((0.0575, 0.0, 0.430), 0.6, hold_squeeze=0.1),
+        "duster": GraspDesign((0.0575, 0.0, 0.430), 0.7),
+        "cylinder": GraspDesign((0.0575, 0.0, 0.430), 0.8),
+    },
 }
+
+
+def design_key(params: Any) -> str:
+    """The key of :data:`GRASP_DESIGNS` for robot ``params`` (a ``RobotParams``): its preset's
+    name where the table has its own designs (the fast CCECR model), else its family."""
+    return params.name if params.name in GRASP_DESIGNS else params.family
 
 
 #: Contacts whose forces an object's robot contact sensor reports (its ``num``).
