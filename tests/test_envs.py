@@ -11,6 +11,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import secr_env
+from secr_env.policies import TunedGraspPolicy
 
 IDS = secr_env.env_ids()
 
@@ -49,12 +50,18 @@ def test_spaces_and_observation(env):
     rng = np.random.default_rng(0)
     history = [obs]
     # Targets change between episodes only; the grasp's contact and phase entries need a
-    # whole episode (the support is released after 3 s).
-    steps = env.spec.max_episode_steps if "Grasp" in env.spec.id else 25
+    # whole episode (the support is released after 3 s), and an arm that reaches the object,
+    # which starts clear of it: there the actions are the tuned grasp plus wide noise.
+    grasp = "Grasp" in env.spec.id
+    steps = env.spec.max_episode_steps if grasp else 25
+    script = TunedGraspPolicy.for_env(env) if grasp else None
     for episode in range(3):
-        obs, _ = env.reset(seed=10 + episode)
+        obs, info = env.reset(seed=10 + episode)
         for _ in range(steps):
-            obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, 3).astype(np.float32))
+            a = rng.uniform(-1, 1, 3)
+            if script is not None:
+                a = np.clip(script.act(obs, info) + rng.normal(0.0, 0.3, 3), -1.0, 1.0)
+            obs, r, term, trunc, info = env.step(a.astype(np.float32))
             assert env.observation_space.contains(obs)
             assert isinstance(r, float) and isinstance(term, bool) and isinstance(trunc, bool)
             history.append(obs)
