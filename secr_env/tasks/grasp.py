@@ -74,7 +74,7 @@ GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
         "box": GraspDesign((0.060, 0.0, 0.405), 0.2, hold_squeeze=0.1),
         "mouse": GraspDesign((0.060, 0.0, 0.410), 0.2, hold_squeeze=0.1),
         "duster": GraspDesign((0.060, 0.0, 0.390), 0.2, hold_squeeze=0.1),
-        "cylinder": GraspDesign((0.065, 0.0, 0.400), 0.3),
+        "cylinder": GraspDesign((0.065, 0.0, 0.400), 0.2),
     },
     "ccecr": {
         "box": GraspDesign((0.0575, 0.0, 0.430), 0.6),
