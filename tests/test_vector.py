@@ -520,7 +520,8 @@ def test_measure_agreement_cpu_backend_is_exact():
     """The cpu backend, teacher-forced through contact onset: zero error on every row."""
     from secr_env.analysis.backend_agreement import measure_agreement
 
-    rep = measure_agreement(backend="cpu", start_step=84, end_step=94, object="cylinder")
+    # the scripted cylinder grasp first touches at steps 94 (seed 20) and 95 (seed 21)
+    rep = measure_agreement(backend="cpu", start_step=90, end_step=100, object="cylinder")
     assert rep.in_contact.any()
     for name in ("qpos_err", "tip_err_m", "object_err_m", "reward_err"):
         assert np.all(getattr(rep, name) == 0.0), name
