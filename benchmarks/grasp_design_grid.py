@@ -42,6 +42,9 @@ def run_grid(
     """Held count of every cell (see the module docstring), in grid order."""
     env = gym.make(env_id, object=obj, robot={"stiffness_law": law})
     task = env.unwrapped.task
+    # A plain first reset at the designed pose: gymnasium's passive env checker breaks (TypeError
+    # at the next step) when the first reset of an env raises, as a cell inside the arm does.
+    env.reset(seed=seed)
     rows = []
     try:
         for x, z, level in itertools.product(xs, zs, levels):

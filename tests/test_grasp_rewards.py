@@ -4,7 +4,6 @@ import math
 from types import SimpleNamespace
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 import pytest
 
@@ -174,22 +173,19 @@ def test_every_design_starts_clear_of_the_arm_under_every_draw(env_id):
         POS_NOISE_M,
         SIZE_RANGE,
         configure_objects,
-        start_clearance_m,
+        design_key,
     )
 
     env = gym.make(env_id, randomize=False)
     u = env.unwrapped
     env.reset(seed=0)
-    task = u.task
-    for obj, design in GRASP_DESIGNS[u.params.family].items():
+    for obj, design in GRASP_DESIGNS[design_key(u.params)].items():
         scale = 1.0 if obj == "mouse" else SIZE_RANGE[1]
         worst = np.inf
         for dy, dz in ((-1, -1), (-1, 1), (1, -1), (1, 1)):
             pos = np.array(design.pos_m) + POS_NOISE_M * [-1, dy, dz]
             configure_objects(u.model, u.data, u.objects, obj, pos, scale, 1.0)
-            mujoco.mj_kinematics(u.model, u.data)
-            d = start_clearance_m(u.model, u.data, task._disk_geoms, u.objects[obj].geom)
-            worst = min(worst, d)
+            worst = min(worst, u.task.clearance_m(u.model, u.data, obj))
         assert worst > 0.0, (obj, worst)
     env.close()
 

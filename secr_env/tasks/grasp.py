@@ -30,7 +30,7 @@ import mujoco
 import numpy as np
 
 from secr_env.model import names as nm
-from secr_env.model.params import robot_family
+from secr_env.model.params import RobotParams, robot_family
 from secr_env.sim.robot import RobotIndex
 from secr_env.sim.state import BatchState
 from secr_env.tasks.base import Task, distance_m
@@ -93,7 +93,7 @@ GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
 }
 
 
-def design_key(params: Any) -> str:
+def design_key(params: RobotParams) -> str:
     """The key of :data:`GRASP_DESIGNS` for robot ``params`` (a ``RobotParams``): its preset's
     name where the table has its own designs (the fast CCECR model), else its family."""
     return params.name if params.name in GRASP_DESIGNS else params.family
@@ -224,6 +224,10 @@ def add_contact_sensors(spec: mujoco.MjSpec) -> None:
             s.intprm[1] = 0  # no reduction: contacts in MuJoCo's order
 
 
+#: Distances beyond this (m) are not resolved by :func:`start_clearance_m`.
+CLEARANCE_MAX_M = 0.05
+
+
 def start_clearance_m(
     model: mujoco.MjModel, data: mujoco.MjData, disk_geoms: np.ndarray, geom: int
 ) -> float:
@@ -238,10 +242,6 @@ def start_clearance_m(
     return min(
         mujoco.mj_geomDistance(model, data, int(g), geom, CLEARANCE_MAX_M, None) for g in disk_geoms
     )
-
-
-#: Distances beyond this (m) are not resolved by :func:`start_clearance_m`.
-CLEARANCE_MAX_M = 0.05
 
 
 def release_support(data: mujoco.MjData, objects: dict[str, ObjectHandles]) -> None:
@@ -491,8 +491,7 @@ class GraspTask(Task):
         if "mass_scale" in options:
             mass_scale = float(options["mass_scale"])
         configure_objects(model, data, self.objects, active, pos, size_scale, mass_scale)
-        mujoco.mj_kinematics(model, data)  # the rest pose's geoms, for the clearance below
-        clearance = start_clearance_m(model, data, self._disk_geoms, self.objects[active].geom)
+        clearance = self.clearance_m(model, data, active)
         if clearance < 0.0:
             given = {k: options[k] for k in ("object_offset_m", "size_scale") if k in options}
             raise ValueError(
@@ -508,6 +507,13 @@ class GraspTask(Task):
         self.held[i] = True
         self.release_z[i] = pos[2]
         self.release_pos[i] = pos
+
+    def clearance_m(self, model: mujoco.MjModel, data: mujoco.MjData, active: str) -> float:
+        """Clearance (m, :func:`start_clearance_m`) between object ``active``, as
+        :func:`configure_objects` placed it, and the arm in ``data``'s joint positions (the
+        straight rest pose at reset); runs MuJoCo's kinematics on ``data`` first."""
+        mujoco.mj_kinematics(model, data)
+        return start_clearance_m(model, data, self._disk_geoms, self.objects[active].geom)
 
     # --- release -----------------------------------------------------------------------------
     def scene_changes(self, ids: np.ndarray, time: np.ndarray) -> np.ndarray:
