@@ -6,7 +6,10 @@ open-loop grasp (:class:`secr_env.policies.GraspPolicy` with that level) on seed
 ``--seed .. --seed + N - 1`` (default 200: design seeds, apart from the held-out seeds
 1000-1099) and counts the objects held at the end. Cells whose object would start inside the
 arm are skipped. Prints one line per cell and the best cells; ``--json`` writes them all
-(atomically).
+(atomically). ``--policy contact-wrap`` runs the wrap closed on contact instead
+(:class:`secr_env.policies.ContactWrapPolicy` with its defaults: it finds its own level, so
+``--levels`` is not used and each cell's ``level`` is the mean level at which the wrap closed,
+null in the JSON if it never did).
 
     PYTHONPATH=. python benchmarks/grasp_design_grid.py --env SECR-Grasp-v0 --law material \\
         --object box --x 0.05,0.06,0.07 --z 0.30,0.33,0.36,0.39 --levels 0,0.2,0.4,0.6 \\
@@ -18,6 +21,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
+import math
 import sys
 from typing import Any
 
@@ -25,7 +29,7 @@ import gymnasium as gym
 
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
-from secr_env.policies import GraspPolicy, run_episode
+from secr_env.policies import ContactWrapPolicy, GraspPolicy, run_episode
 from secr_env.tasks.grasp import OBJECTS
 
 
@@ -38,6 +42,7 @@ def run_grid(
     levels: list[float],
     episodes: int,
     seed: int,
+    policy_kind: str = "level",
 ) -> list[dict[str, Any]]:
     """Held count of every cell (see the module docstring), in grid order."""
     env = gym.make(env_id, object=obj, robot={"stiffness_law": law})
@@ -47,15 +52,33 @@ def run_grid(
     env.reset(seed=seed)
     rows = []
     try:
-        for x, z, level in itertools.product(xs, zs, levels):
+        cells = itertools.product(xs, zs, levels if policy_kind == "level" else [math.nan])
+        for x, z, level in cells:
             task.nominal[obj] = (x, 0.0, z)
-            policy = GraspPolicy(level=level)
+            wrap = ContactWrapPolicy()
+            policy = GraspPolicy(level=level) if policy_kind == "level" else wrap
+            closed = []
             try:
-                held = sum(run_episode(env, policy, seed=seed + i).success for i in range(episodes))
+                held = 0
+                for i in range(episodes):
+                    held += run_episode(env, policy, seed=seed + i).success
+                    if policy is wrap:
+                        closed.append(wrap.closed_at[1] if wrap.closed_at else math.nan)
             except ValueError:  # the object would start inside the arm
                 print(f"{obj} x {x:.3f} z {z:.3f}: starts inside the arm, not run", flush=True)
                 continue
-            rows.append({"x_m": x, "z_m": z, "level": level, "held": held, "episodes": episodes})
+            if closed:
+                ok = [c for c in closed if not math.isnan(c)]
+                level = sum(ok) / len(ok) if ok else math.nan
+            rows.append(
+                {
+                    "x_m": x,
+                    "z_m": z,
+                    "level": None if math.isnan(level) else level,  # JSON has no NaN
+                    "held": held,
+                    "episodes": episodes,
+                }
+            )
             print(f"{obj} x {x:.3f} z {z:.3f} level {level:+.2f}: {held}/{episodes}", flush=True)
     finally:
         env.close()
@@ -74,6 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--x", default="0.05,0.06,0.07", help="object centre x values, m")
     ap.add_argument("--z", default="0.33,0.36,0.39", help="object centre z values, m")
     ap.add_argument("--levels", default="0,0.2,0.4", help="bend levels in [-1, 1]")
+    ap.add_argument("--policy", choices=("level", "contact-wrap"), default="level")
     ap.add_argument("--episodes", type=int, default=4)
     # design seeds, apart from the held-out seeds 1000-1099 that the robustness tables use
     ap.add_argument("--seed", type=int, default=200)
@@ -91,7 +115,9 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 2
-    rows = run_grid(args.env, args.law, args.object, xs, zs, levels, args.episodes, args.seed)
+    rows = run_grid(
+        args.env, args.law, args.object, xs, zs, levels, args.episodes, args.seed, args.policy
+    )
     best = sorted(rows, key=lambda r: -r["held"])[:5]
     print("best:", ", ".join(f"({r['x_m']}, {r['z_m']}, {r['level']}): {r['held']}" for r in best))
     if args.json:

@@ -206,6 +206,21 @@ def test_grasp_design_grid_counts_every_cell(tmp_path):
     assert grasp_design_grid.main(["--levels", "3"]) == 2
 
 
+def test_grasp_design_grid_contact_wrap_finds_its_own_level(tmp_path):
+    import grasp_design_grid
+
+    out = tmp_path / "g.json"
+    argv = ["--law", "uniform", "--object", "duster", "--x", "0.06", "--z", "0.39,0.2"]
+    argv += ["--policy", "contact-wrap", "--episodes", "1", "--json", str(out)]
+    assert grasp_design_grid.main(argv) == 0
+    rows = json.loads(out.read_text())
+    assert [r["z_m"] for r in rows] == [0.39, 0.2]  # one cell per pose: --levels is not used
+    # at the tuned pose the wrap closes part-way (the arm touches the duster) and holds it;
+    # below the tip the arm never touches it: no level, nothing held
+    assert rows[0]["held"] == 1 and 0.0 < rows[0]["level"] < 1.0
+    assert rows[1]["held"] == 0 and rows[1]["level"] is None
+
+
 def test_run_all_speed_and_vector_sections(tmp_path: Path) -> None:
     rc = run_all.main(["--out-dir", str(tmp_path), "--quick", "--only", "speed", "vector"])
     assert rc == 0

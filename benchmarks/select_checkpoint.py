@@ -1,0 +1,130 @@
+"""Pick a grasp policy's checkpoint on validation seeds, never on the held-out ones.
+
+The evaluation callback of a training run scores each checkpoint on 20-40 random-object
+episodes, too few to tell a policy that holds the box 97 times in 100 from one that holds it
+85 times. This script exports every ``<algo>_<N>_steps.zip`` of the given run directories
+(with its VecNormalize statistics) to a NumPy policy, the artefact that would be shipped, and
+scores it per object on validation seeds (default 3000-3049: disjoint from training, from the
+evaluation callback's 10000 + seed and from the held-out 1000-1099 that the docs report).
+
+It runs in two stages so that its cost fits a working session: every checkpoint on
+``--screen-object`` (the hardest object, default the box) with ``--screen-episodes`` seeds,
+then the best ``--top`` of them on all four objects with ``--episodes`` seeds. A checkpoint
+ranks by its worst object, then by its mean.
+
+Run: ``PYTHONPATH=. python benchmarks/select_checkpoint.py runs/secr_scratch/SECR-Grasp-v0_ppo_s2
+runs/secr_scratch/SECR-Grasp-v0_ppo_s3 --min-steps 100000 --json out/select.json``.
+Checkpoints contain pickled objects: point it only at runs you trained.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import secr_env  # noqa: F401
+from secr_env._io import write_text_atomic
+from secr_env.policies import run_episode
+from secr_env.policies.rollout import make_env
+from secr_env.policies.trained import MlpActor
+from secr_env.tasks.grasp import OBJECTS
+from secr_env.training.evaluation import run_config
+from secr_env.training.export import export_policy
+
+CHECKPOINT = re.compile(r"^(?P<algo>[a-z]+)_(?P<steps>\d+)_steps\.zip$")
+
+
+def checkpoints(run_dir: Path, min_steps: int) -> list[tuple[int, Path]]:
+    """The ``(steps, path)`` of each periodic checkpoint in ``run_dir`` with at least
+    ``min_steps`` steps, in step order."""
+    found = []
+    for p in run_dir.iterdir():
+        m = CHECKPOINT.match(p.name)
+        if m and int(m["steps"]) >= min_steps:
+            found.append((int(m["steps"]), p))
+    return sorted(found)
+
+
+def success_rate(actor: MlpActor, env_id: str, env_kwargs: dict, obj: str, seeds: range) -> float:
+    """Fraction of the episodes (one per seed in ``seeds``) that end with ``is_success``."""
+    env = make_env(env_id, **{**env_kwargs, "object": obj})
+    try:
+        held = sum(run_episode(env, actor, seed=s).success for s in seeds)
+    finally:
+        env.close()
+    return held / len(seeds)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", nargs="+", type=Path, help="run directories of one env id")
+    parser.add_argument("--min-steps", type=int, default=0)
+    parser.add_argument("--seed", type=int, default=3000, help="first validation seed")
+    parser.add_argument("--screen-object", default="box", choices=list(OBJECTS))
+    parser.add_argument("--screen-episodes", type=int, default=50)
+    parser.add_argument("--top", type=int, default=3)
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--json", type=Path)
+    args = parser.parse_args()
+    for d in args.runs:
+        if not d.is_dir():
+            parser.error(f"run directory {str(d)!r} does not exist")
+    configs = [run_config(d / "config.json").get("args", {}) for d in args.runs]
+    env_ids = {c.get("env") for c in configs}
+    if len(env_ids) != 1 or None in env_ids:
+        parser.error(f"the runs must share one recorded env id, found {sorted(map(str, env_ids))}")
+    env_id = env_ids.pop()
+    env_kwargs = dict(configs[0].get("env_kwargs") or {})
+    env_kwargs.pop("object", None)
+    cands = [(d, n, p) for d in args.runs for n, p in checkpoints(d, args.min_steps)]
+    if not cands:
+        parser.error("no <algo>_<N>_steps.zip checkpoints at or above --min-steps")
+
+    rows: list[dict] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        actors = {}
+        for i, (_, _, p) in enumerate(cands):
+            actors[p] = export_policy(p, Path(tmp) / f"{i}.npz")
+        screen = range(args.seed, args.seed + args.screen_episodes)
+        for d, n, p in cands:
+            t0 = time.perf_counter()
+            rate = success_rate(actors[p], env_id, env_kwargs, args.screen_object, screen)
+            rows.append({"run": str(d), "steps": n, "checkpoint": str(p), "screen": rate})
+            took = time.perf_counter() - t0
+            print(f"{d.name} {n:>8d}: {args.screen_object} {rate:.2f} ({took:.0f} s)", flush=True)
+        best = sorted(rows, key=lambda r: (-r["screen"], r["steps"]))[: args.top]
+        seeds = range(args.seed, args.seed + args.episodes)
+        for r in best:
+            r["per_object"] = {
+                o: success_rate(actors[Path(r["checkpoint"])], env_id, env_kwargs, o, seeds)
+                for o in OBJECTS
+            }
+            v = list(r["per_object"].values())
+            r["worst"], r["mean"] = min(v), float(np.mean(v))
+            print(f"{Path(r['run']).name} {r['steps']:>8d}: {r['per_object']}", flush=True)
+    best.sort(key=lambda r: (-r["worst"], -r["mean"], r["steps"]))
+    print("| run | steps | " + " | ".join(OBJECTS) + " |")
+    print("|---|---:|" + "---:|" * len(OBJECTS))
+    for r in best:
+        cells = " | ".join(f"{r['per_object'][o]:.2f}" for o in OBJECTS)
+        print(f"| {Path(r['run']).name} | {r['steps']} | {cells} |")
+    if args.json:
+        last_seed = args.seed + max(args.episodes, args.screen_episodes) - 1
+        out = {
+            "env": env_id,
+            "validation_seeds": [args.seed, last_seed],
+            "screen_object": args.screen_object,
+            "screened": rows,
+            "ranked": best,
+        }
+        write_text_atomic(args.json, json.dumps(out, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
