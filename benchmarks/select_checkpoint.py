@@ -37,16 +37,20 @@ from secr_env.tasks.grasp import OBJECTS
 from secr_env.training.evaluation import run_config
 from secr_env.training.export import export_policy
 
+_NO_LIMIT = float("inf")
 CHECKPOINT = re.compile(r"^(?P<algo>[a-z]+)_(?P<steps>\d+)_steps\.zip$")
 
 
-def checkpoints(run_dir: Path, min_steps: int) -> list[tuple[int, Path]]:
-    """The ``(steps, path)`` of each periodic checkpoint in ``run_dir`` with at least
-    ``min_steps`` steps, in step order."""
+def checkpoints(
+    run_dir: Path, min_steps: int, max_steps: int | None = None
+) -> list[tuple[int, Path]]:
+    """The ``(steps, path)`` of each periodic checkpoint in ``run_dir`` with ``min_steps`` to
+    ``max_steps`` (None: no limit) steps, in step order."""
     found = []
     for p in run_dir.iterdir():
         m = CHECKPOINT.match(p.name)
-        if m and int(m["steps"]) >= min_steps:
+        top = max_steps if max_steps is not None else _NO_LIMIT
+        if m and min_steps <= int(m["steps"]) <= top:
             found.append((int(m["steps"]), p))
     return sorted(found)
 
@@ -65,6 +69,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", type=Path, help="run directories of one env id")
     parser.add_argument("--min-steps", type=int, default=0)
+    parser.add_argument("--max-steps", type=int, default=None)
     parser.add_argument("--seed", type=int, default=3000, help="first validation seed")
     parser.add_argument("--screen-object", default="box", choices=list(OBJECTS))
     parser.add_argument("--screen-episodes", type=int, default=50)
@@ -82,9 +87,11 @@ def main() -> None:
     env_id = env_ids.pop()
     env_kwargs = dict(configs[0].get("env_kwargs") or {})
     env_kwargs.pop("object", None)
-    cands = [(d, n, p) for d in args.runs for n, p in checkpoints(d, args.min_steps)]
+    cands = [
+        (d, n, p) for d in args.runs for n, p in checkpoints(d, args.min_steps, args.max_steps)
+    ]
     if not cands:
-        parser.error("no <algo>_<N>_steps.zip checkpoints at or above --min-steps")
+        parser.error("no <algo>_<N>_steps.zip checkpoints between --min-steps and --max-steps")
 
     rows: list[dict] = []
     with tempfile.TemporaryDirectory() as tmp:

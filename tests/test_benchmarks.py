@@ -274,3 +274,49 @@ def test_gpu_command_runs_on_warps_cpu_device(tmp_path: Path) -> None:
     assert _positive_finite(rec["single_env_steps_per_s"])
     assert rec["agreement"]["rows"] == 2 * 2  # 2 worlds x 2 steps
     assert rec["agreement_tip_err_m_max"] < 1e-3
+
+
+@pytest.mark.slow
+def test_select_checkpoint_scores_every_checkpoint_per_object(tmp_path, monkeypatch, capsys):
+    pytest.importorskip("stable_baselines3")
+    import select_checkpoint
+
+    from secr_env.training import TrainConfig, train
+
+    hp = tmp_path / "tiny.yml"
+    hp.write_text(
+        "default:\n  policy: MlpPolicy\n  n_timesteps: 128\n  n_steps: 64\n  batch_size: 64\n"
+        "  n_epochs: 1\n"
+        '  normalize: true\n  policy_kwargs: "dict(net_arch=dict(pi=[16], vf=[16]))"\n'
+    )
+    cfg = TrainConfig(
+        env="SECR-Grasp-v0",
+        algo="ppo",
+        timesteps=128,
+        n_envs=1,
+        seed=0,
+        conf_file=str(hp),
+        log_dir=str(tmp_path / "logs"),
+        save_freq=64,
+        progress=False,
+    )
+    train(cfg)
+    run = tmp_path / "logs" / "SECR-Grasp-v0_ppo_s0"
+    out = tmp_path / "select.json"
+    argv = [str(run), "--screen-episodes", "1", "--episodes", "1", "--top", "1"]
+    monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", *argv, "--json", str(out)])
+    select_checkpoint.main()
+    record = json.loads(out.read_text())
+    assert record["env"] == "SECR-Grasp-v0" and record["validation_seeds"] == [3000, 3000]
+    assert [r["steps"] for r in record["screened"]] == [64, 128]
+    (best,) = record["ranked"]
+    assert set(best["per_object"]) == {"box", "mouse", "duster", "cylinder"}
+    # 128 steps of PPO are no grasp: random actions held none of 400 held-out objects
+    assert best["worst"] == 0.0 and best["mean"] == 0.0
+    # a directory without checkpoints is a one-line usage error, before any work
+    monkeypatch.setattr(
+        sys, "argv", ["select_checkpoint.py", str(run), "--min-steps", "1000000000"]
+    )
+    with pytest.raises(SystemExit) as exc:
+        select_checkpoint.main()
+    assert exc.value.code == 2 and "--min-steps" in capsys.readouterr().err
