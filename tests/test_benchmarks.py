@@ -192,28 +192,29 @@ def test_servo_response_compares_the_ideal_and_the_two_pole_servo(tmp_path):
     assert r["servo/noise"]["slack_fraction"] == 0.0
 
 
-def test_grasp_design_grid_counts_every_cell(tmp_path):
+def _duster_grid(tmp_path: Path, *extra: str) -> list[dict]:
+    """The design grid's rows for the duster (uniform law) at its tuned pose and 190 mm lower,
+    below the arm's tip, one episode per cell."""
     import grasp_design_grid
 
     out = tmp_path / "g.json"
     argv = ["--law", "uniform", "--object", "duster", "--x", "0.06", "--z", "0.39,0.2"]
-    argv += ["--levels", "0.2", "--episodes", "1", "--json", str(out)]
-    assert grasp_design_grid.main(argv) == 0
-    rows = json.loads(out.read_text())
+    assert grasp_design_grid.main([*argv, *extra, "--episodes", "1", "--json", str(out)]) == 0
+    return json.loads(out.read_text())
+
+
+def test_grasp_design_grid_counts_every_cell(tmp_path):
+    import grasp_design_grid
+
+    rows = _duster_grid(tmp_path, "--levels", "0.2")
     assert [(r["z_m"], r["episodes"]) for r in rows] == [(0.39, 1), (0.2, 1)]
-    # the duster's tuned pose holds; 190 mm lower, below the arm's tip, nothing is held
+    # the duster's tuned pose holds; below the arm's tip nothing is held
     assert rows[0]["held"] == 1 and rows[1]["held"] == 0
     assert grasp_design_grid.main(["--levels", "3"]) == 2
 
 
 def test_grasp_design_grid_contact_wrap_finds_its_own_level(tmp_path):
-    import grasp_design_grid
-
-    out = tmp_path / "g.json"
-    argv = ["--law", "uniform", "--object", "duster", "--x", "0.06", "--z", "0.39,0.2"]
-    argv += ["--policy", "contact-wrap", "--episodes", "1", "--json", str(out)]
-    assert grasp_design_grid.main(argv) == 0
-    rows = json.loads(out.read_text())
+    rows = _duster_grid(tmp_path, "--policy", "contact-wrap")
     assert [r["z_m"] for r in rows] == [0.39, 0.2]  # one cell per pose: --levels is not used
     # at the tuned pose the wrap closes part-way (the arm touches the duster) and holds it;
     # below the tip the arm never touches it: no level, nothing held
