@@ -4,8 +4,9 @@ The evaluation callback of a training run scores each checkpoint on 20-40 random
 episodes, too few to tell a policy that holds the box 97 times in 100 from one that holds it
 85 times. This script exports every ``<algo>_<N>_steps.zip`` of the given run directories
 (with its VecNormalize statistics) to a NumPy policy, the artefact that would be shipped, and
-scores it per object on validation seeds (default 3000-3049: disjoint from training, from the
-evaluation callback's 10000 + seed and from the held-out 1000-1099 that the docs report).
+scores it per object on validation seeds from ``--seed`` (default 3000: disjoint from training,
+from the evaluation callback's 10000 + seed and from the held-out 1000-1099 that the docs
+report).
 
 It runs in two stages so that its cost fits a working session: every checkpoint on
 ``--screen-object`` (the hardest object, default the box) with ``--screen-episodes`` seeds,
@@ -22,22 +23,20 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
-from secr_env.policies import run_episode
-from secr_env.policies.rollout import make_env
-from secr_env.policies.trained import MlpActor
 from secr_env.tasks.grasp import OBJECTS
-from secr_env.training.evaluation import run_config
+from secr_env.training.evaluation import evaluate, run_config
 from secr_env.training.export import export_policy
 
-_NO_LIMIT = float("inf")
 CHECKPOINT = re.compile(r"^(?P<algo>[a-z]+)_(?P<steps>\d+)_steps\.zip$")
 
 
@@ -49,20 +48,24 @@ def checkpoints(
     found = []
     for p in run_dir.iterdir():
         m = CHECKPOINT.match(p.name)
-        top = max_steps if max_steps is not None else _NO_LIMIT
-        if m and min_steps <= int(m["steps"]) <= top:
-            found.append((int(m["steps"]), p))
+        steps = int(m["steps"]) if m else -1
+        if m and steps >= min_steps and (max_steps is None or steps <= max_steps):
+            found.append((steps, p))
     return sorted(found)
 
 
-def success_rate(actor: MlpActor, env_id: str, env_kwargs: dict, obj: str, seeds: range) -> float:
-    """Fraction of the episodes (one per seed in ``seeds``) that end with ``is_success``."""
-    env = make_env(env_id, **{**env_kwargs, "object": obj})
-    try:
-        held = sum(run_episode(env, actor, seed=s).success for s in seeds)
-    finally:
-        env.close()
-    return held / len(seeds)
+def success_rate(
+    policy: Path, env_id: str, env_kwargs: dict, obj: str, episodes: int, seed: int
+) -> float:
+    """Success rate of the policy file ``policy`` on ``obj``, seeds ``seed .. seed + episodes - 1``
+    (:func:`secr_env.training.evaluation.evaluate`)."""
+    kw = {**env_kwargs, "object": obj}
+    return evaluate(policy, env_id, episodes=episodes, seed=seed, env_kwargs=kw)["success_rate"]
+
+
+def _fail(message: str) -> NoReturn:
+    print(f"secr-env: error: {message}", file=sys.stderr)
+    raise SystemExit(2)
 
 
 def main() -> None:
@@ -79,11 +82,11 @@ def main() -> None:
     args = parser.parse_args()
     for d in args.runs:
         if not d.is_dir():
-            parser.error(f"run directory {str(d)!r} does not exist")
+            _fail(f"run directory {str(d)!r} does not exist")
     configs = [run_config(d / "config.json").get("args", {}) for d in args.runs]
     env_ids = {c.get("env") for c in configs}
     if len(env_ids) != 1 or None in env_ids:
-        parser.error(f"the runs must share one recorded env id, found {sorted(map(str, env_ids))}")
+        _fail(f"the runs must share one recorded env id, found {sorted(map(str, env_ids))}")
     env_id = env_ids.pop()
     env_kwargs = dict(configs[0].get("env_kwargs") or {})
     env_kwargs.pop("object", None)
@@ -91,26 +94,26 @@ def main() -> None:
         (d, n, p) for d in args.runs for n, p in checkpoints(d, args.min_steps, args.max_steps)
     ]
     if not cands:
-        parser.error("no <algo>_<N>_steps.zip checkpoints between --min-steps and --max-steps")
+        _fail("no <algo>_<N>_steps.zip checkpoints between --min-steps and --max-steps")
 
     rows: list[dict] = []
     with tempfile.TemporaryDirectory() as tmp:
-        actors = {}
-        for i, (_, _, p) in enumerate(cands):
-            actors[p] = export_policy(p, Path(tmp) / f"{i}.npz")
-        screen = range(args.seed, args.seed + args.screen_episodes)
+        files = {p: Path(tmp) / f"{i}.npz" for i, (_, _, p) in enumerate(cands)}
+        for p, f in files.items():
+            export_policy(p, f)
         for d, n, p in cands:
             t0 = time.perf_counter()
-            rate = success_rate(actors[p], env_id, env_kwargs, args.screen_object, screen)
+            rate = success_rate(
+                files[p], env_id, env_kwargs, args.screen_object, args.screen_episodes, args.seed
+            )
             rows.append({"run": str(d), "steps": n, "checkpoint": str(p), "screen": rate})
             took = time.perf_counter() - t0
             print(f"{d.name} {n:>8d}: {args.screen_object} {rate:.2f} ({took:.0f} s)", flush=True)
         best = sorted(rows, key=lambda r: (-r["screen"], r["steps"]))[: args.top]
-        seeds = range(args.seed, args.seed + args.episodes)
         for r in best:
+            f = files[Path(r["checkpoint"])]
             r["per_object"] = {
-                o: success_rate(actors[Path(r["checkpoint"])], env_id, env_kwargs, o, seeds)
-                for o in OBJECTS
+                o: success_rate(f, env_id, env_kwargs, o, args.episodes, args.seed) for o in OBJECTS
             }
             v = list(r["per_object"].values())
             r["worst"], r["mean"] = min(v), float(np.mean(v))
