@@ -52,24 +52,21 @@ def run_grid(
     env.reset(seed=seed)
     rows = []
     try:
-        cells = itertools.product(xs, zs, levels if policy_kind == "level" else [math.nan])
-        for x, z, level in cells:
+        contact = policy_kind == "contact-wrap"
+        for x, z, level in itertools.product(xs, zs, [math.nan] if contact else levels):
             task.nominal[obj] = (x, 0.0, z)
-            wrap = ContactWrapPolicy()
-            policy = GraspPolicy(level=level) if policy_kind == "level" else wrap
-            closed = []
+            policy = ContactWrapPolicy() if contact else GraspPolicy(level=level)
+            held, closed = 0, []  # closed: the levels at which the contact wrap closed
             try:
-                held = 0
                 for i in range(episodes):
                     held += run_episode(env, policy, seed=seed + i).success
-                    if policy is wrap:
-                        closed.append(wrap.closed_at[1] if wrap.closed_at else math.nan)
+                    if isinstance(policy, ContactWrapPolicy) and policy.closed_at is not None:
+                        closed.append(policy.closed_at[1])
             except ValueError:  # the object would start inside the arm
                 print(f"{obj} x {x:.3f} z {z:.3f}: starts inside the arm, not run", flush=True)
                 continue
-            if closed:
-                ok = [c for c in closed if not math.isnan(c)]
-                level = sum(ok) / len(ok) if ok else math.nan
+            if contact:
+                level = sum(closed) / len(closed) if closed else math.nan
             rows.append(
                 {
                     "x_m": x,
