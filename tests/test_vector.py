@@ -341,12 +341,16 @@ def test_train_cli_runs_with_vec_backend_cpu(tmp_path):
     argv = ["--env", "SECR-Bend-v0", "--algo", "ppo", "--timesteps", "256", "--n-envs", "2"]
     argv += ["--vec-backend", "cpu", "--conf-file", str(hp), "--log-dir", str(tmp_path)]
     argv += ["--env-kwargs", '{"max_episode_steps": 50}', "--no-progress", "--seed", "1"]
+    # with observation normalisation and evaluations: SB3 copies the statistics into the
+    # evaluation env wrapper by wrapper, so its wrappers must match the batched env's
+    argv += ["--normalize", "--eval-freq", "128", "--eval-episodes", "2"]
     assert main(argv) == 0
     run = tmp_path / "SECR-Bend-v0_ppo_s1"
     assert (run / "final_model.zip").exists()
     import json
 
     assert json.loads((run / "config.json").read_text())["args"]["vec_backend"] == "cpu"
+    assert list(np.load(run / "evaluations.npz")["timesteps"]) == [128, 256]
 
 
 def test_train_cli_runs_every_task_batched(tmp_path):

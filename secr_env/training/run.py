@@ -442,7 +442,13 @@ def _train_in(
         if cfg.save_freq > 0:
             callbacks.append(AtomicCheckpointCallback(cfg.save_freq, run_dir, cfg.algo))
         if cfg.eval_freq > 0:
-            eval_env = make_vec_env(cfg.env, 1, cfg.seed + 10_000, env_kwargs, **wrap)
+            # The same wrapper chain as the training env's (SB3 copies the normalisation
+            # statistics wrapper by wrapper), always in C MuJoCo: a batched env of one world
+            # when training is batched (bit-identical to the single env), else DummyVecEnv.
+            eval_backend = "none" if cfg.vec_backend == "none" else "cpu"
+            eval_env = make_vec_env(
+                cfg.env, 1, cfg.seed + 10_000, env_kwargs, vec_backend=eval_backend, **wrap
+            )
             if normalize:
                 eval_env = VecNormalize(eval_env, training=False, norm_reward=False)
             callbacks.append(
