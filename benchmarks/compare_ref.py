@@ -1,7 +1,7 @@
 """Env steps/s of this checkout against another git ref, side by side, as ratios.
 
     PYTHONPATH=. python benchmarks/compare_ref.py --ref REF [--ids ID ...] [--steps N]
-        [--rounds R] [--json FILE]
+        [--rounds R] [--vector-host K] [--json FILE]
 
 The ref is checked out into a temporary ``git worktree``. Each round runs, for every id, one
 child process per tree (this checkout, then the ref, alternating which goes first), which
@@ -11,6 +11,11 @@ closed-loop scripted grasp for grasp ids and seeded uniform random actions other
 resets inside the loop. The report takes the best round of each tree and prints
 ``steps/s (this)``, ``steps/s (ref)`` and their ratio, so a speed change is one number from
 one run, not two numbers from two days.
+
+``--vector-host K`` compares the batched vector env's host cost instead: each child steps a
+``BatchedVectorEnv`` of K worlds (``cpu`` backend, one thread, seeded random actions) and
+reports the thread CPU time outside the backend's physics call (set-points, state, the task
+code, ``info``, autoresets) per world step; the ratio is the ref's time over this checkout's.
 """
 
 from __future__ import annotations
@@ -54,10 +59,42 @@ print(json.dumps({"cpu_s": time.thread_time() - t0}))
 """
 
 
-def _run(tree: Path, env_id: str, steps: int) -> float:
+_VECTOR_CHILD = r"""
+import json, sys, time
+import numpy as np
+import secr_env
+from secr_env.vector import BatchedVectorEnv
+env_id, steps, k = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+vec = BatchedVectorEnv(env_id, k, backend="cpu", backend_options={"nthread": 1})
+vec.reset(seed=1000)
+acts = np.random.default_rng(0).uniform(-1.0, 1.0, (steps + 3, k, 3)).astype(np.float32)
+for a in acts[:3]:
+    vec.step(a)
+inner = [0.0]
+raw = vec.backend.step
+def timed(*args):
+    t = time.thread_time()
+    try:
+        return raw(*args)
+    finally:
+        inner[0] += time.thread_time() - t
+vec.backend.step = timed
+t0 = time.thread_time()
+for a in acts[3:]:
+    vec.step(a)
+total = time.thread_time() - t0
+print(json.dumps({"cpu_s": (total - inner[0]) / (steps * k)}))
+"""
+
+
+def _run(tree: Path, env_id: str, steps: int, vector_k: int = 0) -> float:
+    """CPU seconds of the child's loop (``vector_k`` 0) or host seconds per world step."""
     env = dict(os.environ, PYTHONPATH=str(tree), OMP_NUM_THREADS="1")
+    child = [_CHILD, env_id, str(steps)] if not vector_k else [_VECTOR_CHILD, env_id]
+    if vector_k:
+        child += [str(steps), str(vector_k)]
     out = subprocess.run(
-        [sys.executable, "-c", _CHILD, env_id, str(steps)],
+        [sys.executable, "-c", *child],
         capture_output=True,
         text=True,
         env=env,
@@ -67,8 +104,9 @@ def _run(tree: Path, env_id: str, steps: int) -> float:
     return float(json.loads(out.stdout.strip().splitlines()[-1])["cpu_s"])
 
 
-def compare(ref: str, ids: list[str], steps: int, rounds: int) -> dict[str, Any]:
-    """Best-of-``rounds`` steps/s of each id in this checkout and in ``ref``."""
+def compare(ref: str, ids: list[str], steps: int, rounds: int, vector_k: int = 0) -> dict[str, Any]:
+    """Best-of-``rounds`` steps/s of each id in this checkout and in ``ref`` (``vector_k`` 0),
+    or the batched vector env's host seconds per world step at K = ``vector_k``."""
     with tempfile.TemporaryDirectory(prefix="secr_ref_") as tmp:
         wt = Path(tmp) / "ref"
         subprocess.run(
@@ -88,7 +126,8 @@ def compare(ref: str, ids: list[str], steps: int, rounds: int) -> dict[str, Any]
                 for env_id in ids:
                     order = [("this", ROOT), ("ref", wt)]
                     for name, tree in order if r % 2 == 0 else order[::-1]:
-                        best[env_id][name] = min(best[env_id][name], _run(tree, env_id, steps))
+                        t = _run(tree, env_id, steps, vector_k)
+                        best[env_id][name] = min(best[env_id][name], t)
         finally:
             subprocess.run(
                 ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)],
@@ -97,9 +136,16 @@ def compare(ref: str, ids: list[str], steps: int, rounds: int) -> dict[str, Any]
             )
     rows = {}
     for env_id, b in best.items():
+        if vector_k:
+            rows[env_id] = {
+                "this_host_s_per_world_step": b["this"],
+                "ref_host_s_per_world_step": b["ref"],
+                "ratio": b["ref"] / b["this"],
+            }
+            continue
         this, other = steps / b["this"], steps / b["ref"]
         rows[env_id] = {"this_steps_per_s": this, "ref_steps_per_s": other, "ratio": this / other}
-    return {"ref": ref, "ref_commit": commit, "rows": rows}
+    return {"ref": ref, "ref_commit": commit, "vector_k": vector_k, "rows": rows}
 
 
 def main() -> None:
@@ -108,12 +154,21 @@ def main() -> None:
     ap.add_argument("--ids", nargs="+", default=["SECR-Bend-v0", "SECR-Grasp-v0"])
     ap.add_argument("--steps", type=int, default=500)
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument(
+        "--vector-host",
+        type=int,
+        default=0,
+        metavar="K",
+        help="compare the batched vector env's host time per world step at K worlds",
+    )
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
+    if args.vector_host < 0:
+        ap.error(f"invalid --vector-host {args.vector_host}: allowed K >= 1 (0: env steps/s)")
     head = subprocess.run(
         ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True
     ).stdout.strip()
-    record = compare(args.ref, args.ids, args.steps, args.rounds)
+    record = compare(args.ref, args.ids, args.steps, args.rounds, args.vector_host)
     record.update(
         this_commit=head,
         machine=platform.processor() or platform.machine(),
@@ -122,8 +177,15 @@ def main() -> None:
         rounds=args.rounds,
     )
     print(f"this {head[:9]} against {args.ref} ({record['ref_commit'][:9]})")
+    if args.vector_host:
+        print(f"host us per world step, K = {args.vector_host}")
     print(f"{'id':22s} {'this':>9s} {'ref':>9s} {'ratio':>6s}")
     for env_id, r in record["rows"].items():
+        if args.vector_host:
+            this_us = r["this_host_s_per_world_step"] * 1e6
+            ref_us = r["ref_host_s_per_world_step"] * 1e6
+            print(f"{env_id:22s} {this_us:9.1f} {ref_us:9.1f} {r['ratio']:6.2f}")
+            continue
         print(
             f"{env_id:22s} {r['this_steps_per_s']:9.0f} {r['ref_steps_per_s']:9.0f} "
             f"{r['ratio']:6.2f}"

@@ -10,6 +10,7 @@ environment is the case K = 1 (:meth:`BatchState.from_data`), so one task code s
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -125,6 +126,16 @@ class BatchState:
             contact_world=np.zeros(n, dtype=int) if n else _NO_WORLDS,
             contact_geom=geom,
             contact_normal_force=force,
+        )
+
+    def copy(self) -> BatchState:
+        """A copy whose arrays are this state's, copied (writable, and no longer following
+        the memory they were views of)."""
+        return BatchState(
+            **{
+                f.name: None if (v := getattr(self, f.name)) is None else np.array(v)
+                for f in dataclasses.fields(self)
+            }
         )
 
     def set_world(self, i: int, data: mujoco.MjData) -> None:

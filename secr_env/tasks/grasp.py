@@ -703,12 +703,11 @@ class GraspTask(Task):
         assert sd is not None and self._sensor_robot is not None and self._sensor_any is not None
         active = self.active[ids]
         adr = self._sensor_robot[active]
-        rows = sd[ids]
-        m = np.arange(len(ids))
-        n = rows[m, adr].astype(np.int64)
+        # single entries of the worlds' rows (a copy of the rows would be 4 kB per world)
+        n = sd[ids, adr].astype(np.int64)
         force = np.zeros(len(ids))
         for j in range(min(int(n.max(initial=0)), CONTACT_SENSOR_SLOTS)):
             # slot j: found, then the force in the contact frame (normal first)
-            force = force + np.where(j < n, np.abs(rows[m, adr + 4 * j + 1]), 0.0)
-        other = rows[m, self._sensor_any[active]].astype(np.int64) > n
+            force = force + np.where(j < n, np.abs(sd[ids, adr + 4 * j + 1]), 0.0)
+        other = sd[ids, self._sensor_any[active]].astype(np.int64) > n
         return n, force, other

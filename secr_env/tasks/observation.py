@@ -145,19 +145,14 @@ class RobotObservation:
     def __init__(self, idx: RobotIndex, nq: int, nv: int, servo_range_rad: np.ndarray) -> None:
         na = idx.hinge_a_qpos.size
         nj = idx.slide_qpos.size
-        # Rolling angles, their rates, contraction and its rate (the first four fields, in
-        # that order) are linear in [qpos, qvel]: one matrix product instead of a dozen
-        # gathers. Each column has at most two ones, so the product is the exact sum whatever
-        # order BLAS adds in (K = 1 gives K's bits).
-        qv = np.zeros((nq + nv, 2 * (na + nj)))
-        cols = np.arange(na)
-        qv[idx.hinge_a_qpos.ravel(), cols] = 1.0
-        qv[idx.hinge_b_qpos.ravel(), cols] = 1.0
-        qv[nq + idx.hinge_a_dof.ravel(), na + cols] = 1.0
-        qv[nq + idx.hinge_b_dof.ravel(), na + cols] = 1.0
-        qv[idx.slide_qpos, 2 * na + np.arange(nj)] = -1.0
-        qv[nq + idx.slide_dof, 2 * na + nj + np.arange(nj)] = -1.0
-        self._qvmap = qv
+        # Rolling angles and their rates are sums of two joints' entries, the contraction and
+        # its rate the negated slides': gathers over all worlds. (A matrix product would do
+        # the same sums but calls BLAS, whose threads cost more than the product when the
+        # physics' threads hold the other cores.)
+        self._hinge_a_qpos = idx.hinge_a_qpos.ravel()
+        self._hinge_b_qpos = idx.hinge_b_qpos.ravel()
+        self._hinge_a_dof = idx.hinge_a_dof.ravel()
+        self._hinge_b_dof = idx.hinge_b_dof.ravel()
         #: Width of the robot observation (:func:`robot_layout`).
         self.size = 2 * (na + nj) + 15
         self._idx = idx
@@ -176,11 +171,22 @@ class RobotObservation:
         idx = self._idx
         if tension_n is None:
             tension_n = idx.tensions_from_forces(s.actuator_force[ids])
-        state = np.concatenate((s.qpos[ids], s.qvel[ids]), axis=1)
+        qpos, qvel = s.qpos[ids], s.qvel[ids]  # the rows first: column gathers of them are fast
+        angle = qpos[:, self._hinge_a_qpos]
+        angle += qpos[:, self._hinge_b_qpos]
+        rate = qvel[:, self._hinge_a_dof]
+        rate += qvel[:, self._hinge_b_dof]
+        contraction = qpos[:, idx.slide_qpos]
+        np.negative(contraction, out=contraction)
+        contraction_rate = qvel[:, idx.slide_dof]
+        np.negative(contraction_rate, out=contraction_rate)
         setpoint = self._setpoint_scale * setpoints_rad
         setpoint -= 1.0
         return [
-            state @ self._qvmap,
+            angle,
+            rate,
+            contraction,
+            contraction_rate,
             s.ten_length[ids][:, idx.tendon],
             setpoint,
             tension_n,

@@ -95,7 +95,9 @@ class PhysicsBackend:
         them, e.g. opened the support's clamp)."""
 
     def batch_state(self) -> BatchState:
-        """The state of all worlds after the last :meth:`step`."""
+        """The state of all worlds after the last :meth:`step`. Its arrays may be views of
+        the backend's memory, valid until the next step and possibly read-only (use
+        :meth:`BatchState.copy` to keep or edit them)."""
         raise NotImplementedError
 
     def close(self) -> None:
@@ -155,9 +157,10 @@ class CpuBackend(PhysicsBackend):
         self._dirty[i] = True
 
     def batch_state(self) -> BatchState:
-        b = {name: arr.copy() for name, arr in self._binds.items()}
+        # Views of the batch's rows and outputs, as the single env's state is of its MjData:
+        # valid until the next step, read-only where the batch's outputs are.
         return BatchState(
-            **b,  # the dense fields and sensordata (the contacts come from the sensors)
+            **self._binds,  # the dense fields and sensordata (the contacts come from sensors)
             contact_world=np.zeros(0, dtype=np.int64),
             contact_geom=np.zeros((0, 2), dtype=np.int64),
             contact_normal_force=np.zeros(0),

@@ -280,7 +280,10 @@ class BatchedVectorEnv(SyncVectorEnv):
         if self.backend.exact_fallback:
             # A world whose batched step raised a MuJoCo warning is re-stepped serially from
             # its state before the step: the single env's divergence handling, exactly.
-            for row in np.flatnonzero(~ok):
+            failed = np.flatnonzero(~ok)
+            if failed.size:
+                state = state.copy()  # the backend's state may be read-only views
+            for row in failed:
                 i = int(ids[row])
                 sim = self.sims[i]
                 self.backend.restore(i)
