@@ -438,3 +438,16 @@ def test_standard_wrappers_work(tmp_path):
     assert info["episode"]["l"] == 5 and np.isfinite(info["episode"]["r"])
     env.close()
     assert list((tmp_path / "video").glob("*.mp4"))
+
+
+def test_sum3_adds_as_numpy_sum_does():
+    """The tasks' three-term sums must give numpy's bits (rewards and observations of the
+    single env, the batched env and earlier releases agree bit for bit)."""
+    from secr_env.tasks.base import sum3
+
+    rng = np.random.default_rng(0)
+    for shape in [(1, 3), (7, 3), (5, 22, 3)]:
+        x = rng.normal(size=shape) * 10.0 ** rng.integers(-8, 9, size=shape)
+        f = np.swapaxes(np.ascontiguousarray(np.swapaxes(x, 0, -1)), 0, -1)  # strided last axis
+        for arr in (x, f):
+            assert np.array_equal(sum3(arr), arr.sum(axis=-1))

@@ -31,6 +31,15 @@ def row_sums(x: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(x).sum(axis=1)
 
 
+def sum3(x: np.ndarray) -> np.ndarray:
+    """Sum over a last axis of length 3, shape (..., 3) -> (...): ``(x0 + x1) + x2``, the
+    order in which numpy's ``sum`` adds three numbers (so the same bits), without the
+    overhead of a reduction over a short axis."""
+    out = x[..., 0] + x[..., 1]
+    out += x[..., 2]
+    return out
+
+
 def distance_m(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Euclidean distance (m) between points ``a`` and ``b``, shapes (..., 3) -> (...).
 
@@ -39,7 +48,7 @@ def distance_m(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """
     d = np.asarray(a, dtype=float) - b  # a fresh array: squared in place
     d *= d
-    return np.sqrt(d.sum(axis=-1))
+    return np.sqrt(sum3(d))
 
 
 class Task:
@@ -185,7 +194,7 @@ class Task:
         terms, success, terminated = self._terms(ids, s, m, unstable)
         change = self.last_action[ids] - last
         change *= change
-        terms["control"] = -self.weights["control"] * change.sum(axis=1)
+        terms["control"] = -self.weights["control"] * sum3(change)
         any_unstable = bool(unstable.any())
         if any_unstable:
             success = success & ~unstable

@@ -33,7 +33,7 @@ from secr_env.model import names as nm
 from secr_env.model.params import RobotParams, robot_family
 from secr_env.sim.robot import RobotIndex
 from secr_env.sim.state import BatchState
-from secr_env.tasks.base import Task, distance_m
+from secr_env.tasks.base import Task, distance_m, sum3
 from secr_env.tasks.observation import ObservationLayout, field
 
 # and the constants and helpers below
@@ -576,7 +576,7 @@ class GraspTask(Task):
         local -= self.half_extents[ids][:, None, :]
         np.maximum(local, 0.0, out=local)  # how far outside the box, per axis
         local *= local
-        rim = np.sqrt(local.sum(axis=-1))
+        rim = np.sqrt(sum3(local))
         rim -= self._disk_radius
         gap = np.maximum(rim.min(axis=1), 0.0)
         near = rim <= WRAP_GAP_M
@@ -611,7 +611,7 @@ class GraspTask(Task):
         if dropped.any():
             self.held[ids[dropped]] = False
         vel = m["vel"]
-        speed = np.sqrt((vel * vel).sum(axis=-1))
+        speed = np.sqrt(sum3(vel * vel))
         tension = m["tension"]
         terms = {
             "reach": -w["reach"] * np.minimum(m["gap"] / REACH_SCALE_M, 1.0),
@@ -620,7 +620,7 @@ class GraspTask(Task):
             "drop": -w["drop"] * moved / HELD_MAX_DISPLACEMENT_M,
             "motion": -w["motion"] * np.minimum(speed / MOTION_SCALE_M_S, 1.0),
             "held": w["held"] * held.astype(float),
-            "effort": -w["effort"] * tension.sum(axis=1) / (3.0 * self._max_tension),
+            "effort": -w["effort"] * sum3(tension) / (3.0 * self._max_tension),
         }
         return terms, released & self.held[ids], lost
 

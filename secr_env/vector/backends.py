@@ -175,7 +175,7 @@ class CpuBackend(PhysicsBackend):
             s = self.sims[i]
             mujoco.mj_getState(s.model, s.data, self._state[i], _INTEGRATION)
         self._dirty[fresh] = False
-        self._before = (np.array(ids), self._state[ids].copy())
+        self._before = (np.array(ids), self._state[np.asarray(ids)])  # fancy indexing: a copy
         self._ctrl[ids] = ctrl
         # Zeroed per call: a warning during this call then shows as a count >= 1 (a divergence
         # resets MjData, counters included, before counting, so totals alone could hide it).
