@@ -249,6 +249,26 @@ def test_cpu_batched_grasp_divergence_is_the_single_envs():
     ref.close()
 
 
+def test_cpu_step_results_are_not_overwritten_by_the_next_step():
+    """The cpu backend hands the task views of the batch's memory; what a step returned must
+    stay as it was after the next step (the task copies what it returns)."""
+    import copy
+
+    vec = BatchedVectorEnv("SECR-Grasp-v0", 2)
+    try:
+        vec.reset(seed=3)
+        rng = np.random.default_rng(0)
+        obs, rew, _, _, info = vec.step(rng.uniform(-1, 1, (2, 3)))
+        kept = copy.deepcopy((obs, rew, info))
+        obs2, *_ = vec.step(rng.uniform(-1, 1, (2, 3)))
+        assert not np.array_equal(obs2, kept[0])  # the state did move
+        assert np.array_equal(obs, kept[0]) and np.array_equal(rew, kept[1])
+        for key, value in kept[2].items():
+            assert np.array_equal(info[key], value), key
+    finally:
+        vec.close()
+
+
 def test_batched_bad_actions_raise():
     vec = BatchedVectorEnv("SECR-Grasp-v0", 2)
     vec.reset(seed=0)
