@@ -23,7 +23,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -169,10 +168,12 @@ def main() -> None:
         ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True
     ).stdout.strip()
     record = compare(args.ref, args.ids, args.steps, args.rounds, args.vector_host)
+    sys.path.insert(0, str(HERE))
+    from bench_model import environment  # the CPU model and the library versions
+
     record.update(
         this_commit=head,
-        machine=platform.processor() or platform.machine(),
-        cpus=os.cpu_count(),
+        machine=environment(),
         steps=args.steps,
         rounds=args.rounds,
     )

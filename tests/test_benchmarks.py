@@ -257,6 +257,12 @@ def test_compare_ref_runs_both_trees(tmp_path: Path) -> None:
         ["git", "worktree", "list"], capture_output=True, text=True, cwd=BENCH.parent
     )
     assert "secr_ref_" not in listed.stdout
+    # --vector-host K: the batched env's host seconds per world step, the ratio ref / this
+    record = compare_ref.compare("HEAD", ["SECR-Bend-v0"], steps=3, rounds=1, vector_k=2)
+    row = record["rows"]["SECR-Bend-v0"]
+    this, ref = row["this_host_s_per_world_step"], row["ref_host_s_per_world_step"]
+    assert _positive_finite(this) and _positive_finite(ref) and record["vector_k"] == 2
+    assert row["ratio"] == pytest.approx(ref / this)
 
 
 @pytest.mark.slow
