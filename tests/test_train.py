@@ -592,3 +592,57 @@ def test_run_directory_names_stay_inside_the_log_dir(tmp_path: Path):
     for env in ("secr_env:SECR-Bend-v0", "../../X-v0", "ns/Name-v0"):
         d = run_dir_for(TrainConfig(env=env, log_dir=str(tmp_path)))
         assert d.parent == tmp_path and d.name not in (".", ".."), d  # one component
+
+
+TINY_SAC = """\
+default:
+  policy: MlpPolicy
+  n_timesteps: 1000
+  buffer_size: 1000
+  learning_starts: 20
+  batch_size: 16
+  train_freq: 4
+  gradient_steps: 1
+  normalize: false
+  policy_kwargs: "dict(net_arch=[16])"
+"""
+
+
+def test_sac_resume_continues_with_the_replay_buffer(tmp_path: Path):
+    """An off-policy run saves its replay buffer without pickle; a resume from the checkpoint
+    of the same step count refills it, one from an older checkpoint warns and starts empty."""
+    from secr_env.training.replay import REPLAY_BUFFER_FILE, load_replay_buffer
+    from secr_env.training.run import _resume_replay_buffer
+
+    hp = tmp_path / "sac.yml"
+    hp.write_text(TINY_SAC)
+    cfg = _config(tmp_path, algo="sac", conf_file=str(hp), timesteps=120, save_freq=60)
+    first = train(cfg)
+    saved = first.run_dir / REPLAY_BUFFER_FILE
+    with np.load(saved, allow_pickle=False) as z:
+        assert int(z["num_timesteps"]) == 120 and int(z["pos"]) == 120
+        rewards = z["rewards"].copy()
+    assert rewards.shape == (120, 1) and np.all(np.isfinite(rewards))
+
+    model = load_model(first.model_path)
+    assert model.replay_buffer.pos == 0  # SB3's own load: an empty buffer
+    _resume_replay_buffer(model, saved)
+    assert model.replay_buffer.pos == 120
+    np.testing.assert_array_equal(model.replay_buffer.rewards[:120], rewards)
+
+    older = load_model(first.run_dir / "sac_60_steps.zip")
+    with pytest.warns(UserWarning, match="saved at 120 steps, the checkpoint at 60"):
+        _resume_replay_buffer(older, saved)
+    assert older.replay_buffer.pos == 0
+
+    again = train(
+        _config(tmp_path, algo="sac", conf_file=str(hp), timesteps=60, resume=str(first.model_path))
+    )
+    assert again.num_timesteps == 180
+    with np.load(saved, allow_pickle=False) as z:  # the first 120 rows are the first run's
+        assert int(z["num_timesteps"]) == 180
+        np.testing.assert_array_equal(z["rewards"][:120], rewards)
+
+    small = load_model(first.model_path, buffer_size=500)
+    with pytest.raises(ValueError, match="buffer_size=1000"):
+        load_replay_buffer(small.replay_buffer, saved)

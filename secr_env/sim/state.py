@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -131,12 +132,11 @@ class BatchState:
     def copy(self) -> BatchState:
         """A copy whose arrays are this state's, copied (writable, and no longer following
         the memory they were views of)."""
-        return BatchState(
-            **{
-                f.name: None if (v := getattr(self, f.name)) is None else np.array(v)
-                for f in dataclasses.fields(self)
-            }
-        )
+        fields: dict[str, Any] = {
+            f.name: None if (v := getattr(self, f.name)) is None else np.array(v)
+            for f in dataclasses.fields(self)
+        }
+        return BatchState(**fields)
 
     def set_world(self, i: int, data: mujoco.MjData) -> None:
         """Replace world ``i``'s dense fields with ``data``'s (contact lists untouched: use

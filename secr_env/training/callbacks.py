@@ -13,6 +13,7 @@ from stable_baselines3.common.vec_env import VecNormalize, sync_envs_normalizati
 
 from secr_env._io import atomic_path
 from secr_env.training.checkpoints import save_model_atomic, save_vecnormalize_atomic
+from secr_env.training.replay import REPLAY_BUFFER_FILE, save_replay_buffer
 
 
 class _EveryNSteps(BaseCallback):
@@ -40,7 +41,8 @@ class _EveryNSteps(BaseCallback):
 
 
 class AtomicCheckpointCallback(_EveryNSteps):
-    """``<prefix>_<N>_steps.zip`` and ``<prefix>_vecnormalize_<N>_steps.npz``, atomically."""
+    """``<prefix>_<N>_steps.zip`` and ``<prefix>_vecnormalize_<N>_steps.npz``, atomically; for
+    off-policy models also the run's :data:`~secr_env.training.replay.REPLAY_BUFFER_FILE`."""
 
     def __init__(self, save_freq: int, save_path: str | os.PathLike[str], name_prefix: str):
         super().__init__(save_freq)
@@ -49,6 +51,9 @@ class AtomicCheckpointCallback(_EveryNSteps):
 
     def _fire(self) -> bool:
         n = self.num_timesteps
+        buffer = getattr(self.model, "replay_buffer", None)
+        if buffer is not None:  # off-policy: the run's one replay buffer file, stamped first
+            save_replay_buffer(buffer, self.save_path / REPLAY_BUFFER_FILE, n)
         save_model_atomic(self.model, self.save_path / f"{self.name_prefix}_{n}_steps.zip")
         venv = self.model.get_vec_normalize_env()
         if venv is not None:

@@ -28,6 +28,12 @@ from secr_env.training.hyperparams import (
     normalize_settings,
     wrapper_specs,
 )
+from secr_env.training.replay import (
+    REPLAY_BUFFER_FILE,
+    load_replay_buffer,
+    replay_buffer_steps,
+    save_replay_buffer,
+)
 
 if TYPE_CHECKING:
     from stable_baselines3.common.callbacks import BaseCallback
@@ -423,6 +429,7 @@ def _train_in(
             model = load_model(cfg.resume, cfg.algo, env=venv, device=cfg.device)
             model.tensorboard_log = tb_dir
             model.set_random_seed(cfg.seed)
+            _resume_replay_buffer(model, Path(cfg.resume).parent / REPLAY_BUFFER_FILE)
         else:
             cls = algo_class(cfg.algo)
             act_shape = cast("tuple[int, ...]", venv.action_space.shape)  # a Box's
@@ -518,6 +525,11 @@ def _train_in(
                     save_vecnormalize_atomic(
                         vn, run_dir / "vecnormalize.npz", int(model.num_timesteps)
                     )
+                buffer = getattr(model, "replay_buffer", None)
+                if buffer is not None:
+                    save_replay_buffer(
+                        buffer, run_dir / REPLAY_BUFFER_FILE, int(model.num_timesteps)
+                    )
                 model_path = save_model_atomic(model, run_dir / name)
             _close(venv)
             _close(eval_env)
@@ -530,6 +542,31 @@ def _train_in(
         interrupted=interrupted,
         signal=_SignalState.received,
     )
+
+
+def _resume_replay_buffer(model: Any, path: Path) -> None:
+    """Fill a resumed off-policy model's replay buffer from the run's ``path`` when it was
+    saved at the checkpoint's step count; otherwise warn that the buffer starts empty."""
+    buffer = getattr(model, "replay_buffer", None)
+    if buffer is None:
+        return  # on-policy
+    steps = int(model.num_timesteps)
+    if not path.is_file():
+        warnings.warn(
+            f"no {path.name} next to the checkpoint: the resumed run starts with an empty "
+            "replay buffer",
+            stacklevel=3,
+        )
+        return
+    saved = replay_buffer_steps(path)
+    if saved != steps:
+        warnings.warn(
+            f"{path} was saved at {saved} steps, the checkpoint at {steps}: the resumed run "
+            "starts with an empty replay buffer",
+            stacklevel=3,
+        )
+        return
+    load_replay_buffer(buffer, path)
 
 
 def exit_code(result: TrainResult | None) -> int:
