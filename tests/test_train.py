@@ -102,6 +102,16 @@ def test_smoke_run_dir(smoke_run: Path):
     assert cfg["hyperparams"]["n_steps"] == 64
     assert cfg["torch_threads"] == 1
     assert set(cfg["versions"]) >= {"mujoco", "gymnasium", "stable_baselines3", "torch", "numpy"}
+    assert cfg["started_utc"].endswith("+00:00")
+    import secr_env
+
+    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True)
+    from_checkout = Path(secr_env.__file__).resolve().parent == ROOT / "secr_env"
+    if head.returncode == 0 and from_checkout:  # the source's commit is recorded
+        assert cfg["source"]["commit"] == head.stdout.decode().strip()
+        assert isinstance(cfg["source"]["dirty"], bool)
+    else:  # an installed copy: no commit to record
+        assert cfg["source"] is None
     ev = np.load(smoke_run / "evaluations.npz")
     assert list(ev["timesteps"]) == [128, 256]
     assert np.all((ev["success_rate"] >= 0) & (ev["success_rate"] <= 1))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import datetime
 import importlib.metadata
 import importlib.util
 import json
@@ -292,6 +293,35 @@ def package_versions() -> dict[str, str | None]:
     return out
 
 
+def source_state() -> dict[str, Any] | None:
+    """The git commit of the ``secr_env`` source that runs (``commit``, and ``dirty``: whether
+    tracked files differ from it), or None outside a git checkout or without git."""
+    import subprocess
+
+    pkg = Path(__file__).resolve().parents[1]
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(pkg), "rev-parse", "HEAD", "--show-toplevel"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+        lines = commit.stdout.split()
+        # Only the checkout whose secr_env/ is this package (an installed copy inside some
+        # other repository, e.g. a virtual environment in this one, has no commit).
+        if commit.returncode != 0 or len(lines) != 2 or Path(lines[1]) / "secr_env" != pkg:
+            return None
+        status = subprocess.run(
+            ["git", "-C", str(pkg), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return {"commit": lines[0], "dirty": bool(status.stdout.strip())}
+
+
 def _progress_available() -> bool:
     try:
         import rich  # noqa: F401
@@ -485,6 +515,8 @@ def _train_in(
             "resumed_from": cfg.resume,
             "resumed_at_timesteps": int(model.num_timesteps) if cfg.resume else None,
             "versions": package_versions(),
+            "source": source_state(),
+            "started_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
             "torch_threads": torch.get_num_threads(),
             "python": sys.version.split()[0],
         }
