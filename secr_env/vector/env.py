@@ -240,11 +240,12 @@ class BatchedVectorEnv(SyncVectorEnv):
                 tr |= self._elapsed[ids] >= self._max_episode_steps
             obs[ids], rewards[ids], terminated[ids], truncated[ids] = o, r, te, tr
             every = ids.size == k  # no world is resetting: the task's rows are the worlds
+            all_worlds = np.ones(k, dtype=np.bool_)
             for key, value in step_info.items():
                 value = np.asarray(value)
                 if every:
                     full = value  # fresh arrays of the task step, one row per world
-                    mask = np.ones(k, dtype=np.bool_)
+                    mask = all_worlds.copy()  # (a copy is cheaper than np.ones)
                 else:
                     if value.dtype == object:
                         full = np.full((k, *value.shape[1:]), None, dtype=object)

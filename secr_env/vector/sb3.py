@@ -32,10 +32,15 @@ def _split_info(info: dict[str, Any], n: int) -> list[dict[str, Any]]:
         if key.startswith("_"):
             continue
         mask = info.get(f"_{key}")
-        for i in range(n):
-            if mask is None or mask[i]:
-                v = values[i]
-                out[i][key] = v.item() if isinstance(v, np.generic) else v
+        worlds = range(n) if mask is None else [i for i, m in enumerate(mask.tolist()) if m]
+        if isinstance(values, np.ndarray) and values.ndim == 1 and values.dtype != object:
+            scalars = values.tolist()  # Python scalars, as .item() gives, in one call
+            for i in worlds:
+                out[i][key] = scalars[i]
+            continue
+        for i in worlds:
+            v = values[i]
+            out[i][key] = v.item() if isinstance(v, np.generic) else v
     return out
 
 
