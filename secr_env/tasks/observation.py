@@ -145,14 +145,22 @@ class RobotObservation:
     def __init__(self, idx: RobotIndex, nq: int, nv: int, servo_range_rad: np.ndarray) -> None:
         na = idx.hinge_a_qpos.size
         nj = idx.slide_qpos.size
-        # Rolling angles and their rates are sums of two joints' entries, the contraction and
-        # its rate the negated slides': gathers over all worlds. (A matrix product would do
-        # the same sums but calls BLAS, whose threads cost more than the product when the
-        # physics' threads hold the other cores.)
-        self._hinge_a_qpos = idx.hinge_a_qpos.ravel()
-        self._hinge_b_qpos = idx.hinge_b_qpos.ravel()
-        self._hinge_a_dof = idx.hinge_a_dof.ravel()
-        self._hinge_b_dof = idx.hinge_b_dof.ravel()
+        # Rolling angles and their rates are sums of two joints' [qpos, qvel] entries, the
+        # contraction and its rate the negated slides': two gathers, an add and a negation
+        # over all worlds. (A matrix product would give the same exact sums but goes through
+        # BLAS, whose threads cost more than the product when the physics holds the cores.)
+        self._first = np.concatenate(
+            (
+                idx.hinge_a_qpos.ravel(),
+                nq + idx.hinge_a_dof.ravel(),
+                idx.slide_qpos,
+                nq + idx.slide_dof,
+            )
+        ).astype(np.intp)
+        self._second = np.concatenate(
+            (idx.hinge_b_qpos.ravel(), nq + idx.hinge_b_dof.ravel())
+        ).astype(np.intp)
+        self._n_hinge = 2 * na
         #: Width of the robot observation (:func:`robot_layout`).
         self.size = 2 * (na + nj) + 15
         self._idx = idx
@@ -171,22 +179,15 @@ class RobotObservation:
         idx = self._idx
         if tension_n is None:
             tension_n = idx.tensions_from_forces(s.actuator_force[ids])
-        qpos, qvel = s.qpos[ids], s.qvel[ids]  # the rows first: column gathers of them are fast
-        angle = qpos[:, self._hinge_a_qpos]
-        angle += qpos[:, self._hinge_b_qpos]
-        rate = qvel[:, self._hinge_a_dof]
-        rate += qvel[:, self._hinge_b_dof]
-        contraction = qpos[:, idx.slide_qpos]
-        np.negative(contraction, out=contraction)
-        contraction_rate = qvel[:, idx.slide_dof]
-        np.negative(contraction_rate, out=contraction_rate)
+        state = np.concatenate((s.qpos[ids], s.qvel[ids]), axis=1)
+        joints = state[:, self._first]  # angles, rates, then the slides' position and rate
+        joints[:, : self._n_hinge] += state[:, self._second]
+        slides = joints[:, self._n_hinge :]
+        np.negative(slides, out=slides)
         setpoint = self._setpoint_scale * setpoints_rad
         setpoint -= 1.0
         return [
-            angle,
-            rate,
-            contraction,
-            contraction_rate,
+            joints,
             s.ten_length[ids][:, idx.tendon],
             setpoint,
             tension_n,
