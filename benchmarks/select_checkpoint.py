@@ -13,6 +13,9 @@ It runs in two stages so that its cost fits a working session: every checkpoint 
 then the best ``--top`` of them on all four objects with ``--episodes`` seeds. A checkpoint
 ranks by its worst object, then by its mean.
 
+``--jobs N`` scores in N worker processes (the scores do not depend on it: every evaluation
+is seeded on its own).
+
 Run: ``PYTHONPATH=. python benchmarks/select_checkpoint.py runs/secr_scratch/SECR-Grasp-v0_ppo_s2
 runs/secr_scratch/SECR-Grasp-v0_ppo_s3 --min-steps 100000 --json out/select.json``.
 Checkpoints contain pickled objects: point it only at runs you trained.
@@ -22,12 +25,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import re
 import sys
 import tempfile
-import time
+from collections.abc import Callable
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -63,6 +68,15 @@ def success_rate(
     return evaluate(policy, env_id, episodes=episodes, seed=seed, env_kwargs=kw)["success_rate"]
 
 
+class _Serial(Executor):
+    """An executor that runs each call at once (``--jobs 1``: no worker processes)."""
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future:
+        f: Future = Future()
+        f.set_result(fn(*args, **kwargs))
+        return f
+
+
 def _fail(message: str) -> NoReturn:
     print(f"secr-env: error: {message}", file=sys.stderr)
     raise SystemExit(2)
@@ -78,8 +92,11 @@ def main() -> None:
     parser.add_argument("--screen-episodes", type=int, default=50)
     parser.add_argument("--top", type=int, default=3)
     parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes")
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
+    if args.jobs < 1:
+        _fail(f"invalid --jobs {args.jobs}: allowed an integer >= 1")
     for d in args.runs:
         if not d.is_dir():
             _fail(f"run directory {str(d)!r} does not exist")
@@ -97,24 +114,41 @@ def main() -> None:
         _fail("no <algo>_<N>_steps.zip checkpoints between --min-steps and --max-steps")
 
     rows: list[dict] = []
-    with tempfile.TemporaryDirectory() as tmp:
+    pool: Executor = (
+        _Serial()
+        if args.jobs == 1
+        else ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn"))
+    )
+    with tempfile.TemporaryDirectory() as tmp, pool:
         files = {p: Path(tmp) / f"{i}.npz" for i, (_, _, p) in enumerate(cands)}
         for p, f in files.items():
             export_policy(p, f)
-        for d, n, p in cands:
-            t0 = time.perf_counter()
-            rate = success_rate(
-                files[p], env_id, env_kwargs, args.screen_object, args.screen_episodes, args.seed
-            )
+        screen = args.screen_object, args.screen_episodes, args.seed
+        futures = [
+            pool.submit(success_rate, files[p], env_id, env_kwargs, *screen) for *_, p in cands
+        ]
+        for (d, n, p), fut in zip(cands, futures, strict=True):
+            rate = fut.result()
             rows.append({"run": str(d), "steps": n, "checkpoint": str(p), "screen": rate})
-            took = time.perf_counter() - t0
-            print(f"{d.name} {n:>8d}: {args.screen_object} {rate:.2f} ({took:.0f} s)", flush=True)
+            print(f"{d.name} {n:>8d}: {args.screen_object} {rate:.2f}", flush=True)
         best = sorted(rows, key=lambda r: (-r["screen"], r["steps"]))[: args.top]
-        for r in best:
-            f = files[Path(r["checkpoint"])]
-            r["per_object"] = {
-                o: success_rate(f, env_id, env_kwargs, o, args.episodes, args.seed) for o in OBJECTS
+        per_object = [
+            {
+                o: pool.submit(
+                    success_rate,
+                    files[Path(r["checkpoint"])],
+                    env_id,
+                    env_kwargs,
+                    o,
+                    args.episodes,
+                    args.seed,
+                )
+                for o in OBJECTS
             }
+            for r in best
+        ]
+        for r, futs in zip(best, per_object, strict=True):
+            r["per_object"] = {o: fut.result() for o, fut in futs.items()}
             v = list(r["per_object"].values())
             r["worst"], r["mean"] = min(v), float(np.mean(v))
             print(f"{Path(r['run']).name} {r['steps']:>8d}: {r['per_object']}", flush=True)

@@ -310,7 +310,7 @@ def test_select_checkpoint_scores_every_checkpoint_per_object(tmp_path, monkeypa
     train(cfg)
     run = tmp_path / "logs" / "SECR-Grasp-v0_ppo_s0"
     out = tmp_path / "select.json"
-    argv = [str(run), "--screen-episodes", "1", "--episodes", "1", "--top", "1"]
+    argv = [str(run), "--screen-episodes", "1", "--episodes", "1", "--top", "1", "--jobs", "2"]
     monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", *argv, "--json", str(out)])
     select_checkpoint.main()
     record = json.loads(out.read_text())
@@ -327,3 +327,7 @@ def test_select_checkpoint_scores_every_checkpoint_per_object(tmp_path, monkeypa
     with pytest.raises(SystemExit) as exc:
         select_checkpoint.main()
     assert exc.value.code == 2 and "--min-steps" in capsys.readouterr().err
+    monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", str(run), "--jobs", "0"])
+    with pytest.raises(SystemExit) as exc:
+        select_checkpoint.main()
+    assert exc.value.code == 2 and "--jobs" in capsys.readouterr().err
