@@ -11,7 +11,8 @@ report).
 It runs in two stages so that its cost fits a working session: every checkpoint on
 ``--screen-object`` (the hardest object, default the box) with ``--screen-episodes`` seeds,
 then the best ``--top`` of them on all four objects with ``--episodes`` seeds. A checkpoint
-ranks by its worst object, then by its mean.
+ranks by its worst object, then by its mean. ``--screen-size-scale 1.1`` screens at the top of
+the object's size draw, where the SECR grasp checkpoints differ most (docs/training.md).
 
 ``--jobs N`` scores in N worker processes (the scores do not depend on it: every evaluation
 is seeded on its own).
@@ -38,7 +39,7 @@ import numpy as np
 
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
-from secr_env.tasks.grasp import OBJECTS
+from secr_env.tasks.grasp import OBJECTS, SIZE_SCALE_LIMITS
 from secr_env.training.evaluation import evaluate, run_config
 from secr_env.training.export import export_policy
 
@@ -60,12 +61,21 @@ def checkpoints(
 
 
 def success_rate(
-    policy: Path, env_id: str, env_kwargs: dict, obj: str, episodes: int, seed: int
+    policy: Path,
+    env_id: str,
+    env_kwargs: dict,
+    obj: str,
+    episodes: int,
+    seed: int,
+    reset_options: dict | None = None,
 ) -> float:
     """Success rate of the policy file ``policy`` on ``obj``, seeds ``seed .. seed + episodes - 1``
-    (:func:`secr_env.training.evaluation.evaluate`)."""
+    (:func:`secr_env.training.evaluation.evaluate`, with ``reset_options``)."""
     kw = {**env_kwargs, "object": obj}
-    return evaluate(policy, env_id, episodes=episodes, seed=seed, env_kwargs=kw)["success_rate"]
+    r = evaluate(
+        policy, env_id, episodes=episodes, seed=seed, env_kwargs=kw, reset_options=reset_options
+    )
+    return r["success_rate"]
 
 
 class _Serial(Executor):
@@ -90,6 +100,14 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=3000, help="first validation seed")
     parser.add_argument("--screen-object", default="box", choices=list(OBJECTS))
     parser.add_argument("--screen-episodes", type=int, default=50)
+    parser.add_argument(
+        "--screen-size-scale",
+        type=float,
+        default=None,
+        metavar="S",
+        help="screen at this object size (the reset option size_scale, e.g. 1.1: the top of "
+        "the size draw, where the grasp checkpoints differ most); default: the random draw",
+    )
     parser.add_argument("--top", type=int, default=3)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--jobs", type=int, default=1, help="worker processes")
@@ -97,6 +115,14 @@ def main() -> None:
     args = parser.parse_args()
     if args.jobs < 1:
         _fail(f"invalid --jobs {args.jobs}: allowed an integer >= 1")
+    screen_options = None
+    if args.screen_size_scale is not None:
+        lo, hi = SIZE_SCALE_LIMITS
+        if not lo <= args.screen_size_scale <= hi:
+            _fail(f"invalid --screen-size-scale {args.screen_size_scale}: allowed [{lo}, {hi}]")
+        if args.screen_object == "mouse" and args.screen_size_scale != 1.0:
+            _fail("invalid --screen-size-scale with --screen-object mouse: a mesh keeps its size")
+        screen_options = {"size_scale": args.screen_size_scale}
     for d in args.runs:
         if not d.is_dir():
             _fail(f"run directory {str(d)!r} does not exist")
@@ -125,12 +151,14 @@ def main() -> None:
             export_policy(p, f)
         screen = args.screen_object, args.screen_episodes, args.seed
         futures = [
-            pool.submit(success_rate, files[p], env_id, env_kwargs, *screen) for *_, p in cands
+            pool.submit(success_rate, files[p], env_id, env_kwargs, *screen, screen_options)
+            for *_, p in cands
         ]
         for (d, n, p), fut in zip(cands, futures, strict=True):
             rate = fut.result()
             rows.append({"run": str(d), "steps": n, "checkpoint": str(p), "screen": rate})
-            print(f"{d.name} {n:>8d}: {args.screen_object} {rate:.2f}", flush=True)
+            at = "" if screen_options is None else f" at size x{args.screen_size_scale:g}"
+            print(f"{d.name} {n:>8d}: {args.screen_object}{at} {rate:.2f}", flush=True)
         best = sorted(rows, key=lambda r: (-r["screen"], r["steps"]))[: args.top]
         per_object = [
             {
@@ -164,6 +192,7 @@ def main() -> None:
             "env": env_id,
             "validation_seeds": [args.seed, last_seed],
             "screen_object": args.screen_object,
+            "screen_reset_options": screen_options,
             "screened": rows,
             "ranked": best,
         }

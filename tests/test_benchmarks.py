@@ -331,3 +331,20 @@ def test_select_checkpoint_scores_every_checkpoint_per_object(tmp_path, monkeypa
     with pytest.raises(SystemExit) as exc:
         select_checkpoint.main()
     assert exc.value.code == 2 and "--jobs" in capsys.readouterr().err
+    for bad in (
+        ["--screen-size-scale", "9"],
+        ["--screen-size-scale", "1.1", "--screen-object", "mouse"],
+    ):
+        monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", str(run), *bad])
+        with pytest.raises(SystemExit) as exc:
+            select_checkpoint.main()
+        assert exc.value.code == 2 and "--screen-size-scale" in capsys.readouterr().err
+    # the screen at the top of the size draw is recorded with the scores
+    argv = [str(run), "--screen-episodes", "1", "--episodes", "1", "--top", "1"]
+    argv += ["--screen-size-scale", "1.1", "--min-steps", "128"]
+    monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", *argv, "--json", str(out)])
+    select_checkpoint.main()
+    record = json.loads(out.read_text())
+    assert record["screen_reset_options"] == {"size_scale": 1.1}
+    assert [r["steps"] for r in record["screened"]] == [128]
+    assert "box at size x1.1" in capsys.readouterr().out

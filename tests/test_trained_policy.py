@@ -211,6 +211,35 @@ def test_evaluate_cli_runs_the_shipped_policy(capsys):
     assert report["objects"] and report["mean_length"] >= 150
 
 
+def test_evaluate_applies_reset_options_to_every_episode(capsys):
+    from secr_env.cli import main
+    from secr_env.training.evaluation import evaluate
+
+    kw = {"observation": "object", "object": "random"}
+    r = evaluate(
+        "shipped",
+        "SECR-Grasp-v0",
+        episodes=2,
+        seed=1000,
+        env_kwargs=kw,
+        reset_options={"object": "cylinder"},
+    )
+    assert r["objects"] == ["cylinder", "cylinder"] and r["reset_options"] == {"object": "cylinder"}
+    # a random object can be the mouse, whose mesh keeps its size: refused at the first reset
+    with pytest.raises(ValueError, match="size_scale.*mouse"):
+        evaluate(
+            "shipped", "SECR-Grasp-v0", episodes=50, seed=1000, reset_options={"size_scale": 1.1}
+        )
+    with pytest.raises(ValueError, match="reset_options"):
+        evaluate("shipped", "SECR-Grasp-v0", episodes=1, reset_options="size_scale=1.1")
+    argv = ["evaluate", "shipped", "--env", "SECR-Grasp-v0", "--reset-options", '{"size_scale": 9}']
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("secr-env: error:") and "size_scale" in err[0]
+
+
 class _Payload:
     """Unpickling this creates a marker file: a harmless stand-in for planted code."""
 

@@ -419,7 +419,9 @@ class GraspTask(Task):
         """As :meth:`Task.check_reset_options`; also the values: ``object`` one of
         :data:`OBJECTS`, ``object_offset_m`` three finite numbers of at most 0.05 m,
         ``size_scale`` in :data:`SIZE_SCALE_LIMITS`, ``mass_scale`` in
-        :data:`MASS_SCALE_LIMITS`."""
+        :data:`MASS_SCALE_LIMITS`; a ``size_scale`` other than 1 needs an episode object other
+        than the mouse (a mesh keeps its size), so not the ``"random"`` choice without an
+        ``object`` option."""
         super().check_reset_options(options)
         options = options or {}
         if "object" in options and options["object"] not in OBJECTS:
@@ -433,6 +435,16 @@ class GraspTask(Task):
                     raise ValueError(
                         f"invalid reset option {key}={v!r}: allowed a number in [{lo}, {hi}]"
                     )
+        if options.get("size_scale", 1.0) != 1.0:
+            # the mouse is a mesh and keeps its size: refuse at once what would otherwise fail
+            # at the first mouse episode of a random-object run
+            episode_object = options.get("object", self.choice)
+            if episode_object in ("mouse", "random"):
+                raise ValueError(
+                    f"invalid reset option size_scale={options['size_scale']!r} with object "
+                    f"{episode_object!r}: the mouse is a mesh and keeps its size (allowed 1); "
+                    "give another object (the reset option object, or the env's object=...)"
+                )
         if "object_offset_m" in options:
             off = np.asarray(options["object_offset_m"], dtype=float)
             if off.shape != (3,) or not np.all(np.isfinite(off)) or np.abs(off).max() > 0.05:

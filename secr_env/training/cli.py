@@ -245,6 +245,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         deterministic=not args.stochastic,
         device=args.device,
         vecnormalize=args.vecnormalize,
+        reset_options=args.reset_options,
     )
     if args.json:
         print(json.dumps(r, indent=2))
@@ -271,6 +272,13 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--env-kwargs", type=_json_dict, default=None)
+    p.add_argument(
+        "--reset-options",
+        type=_json_dict,
+        default=None,
+        metavar="JSON",
+        help="reset options of every episode, e.g. '{\"size_scale\": 1.1}' for a grasp env",
+    )
     p.add_argument(
         "--video", default=None, help="MP4 path (needs imageio; MUJOCO_GL=egl without a display)"
     )

@@ -62,8 +62,11 @@ def evaluate(
     deterministic: bool = True,
     device: str = "cpu",
     vecnormalize: str | os.PathLike[str] | None = None,
+    reset_options: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Run ``episodes`` episodes of a saved policy, episode ``i`` reset with seed ``seed + i``.
+    """Run ``episodes`` episodes of a saved policy, episode ``i`` reset with seed ``seed + i``
+    and ``reset_options`` (the env's reset options, e.g. ``{"size_scale": 1.1}`` for a grasp
+    env, the same for every episode; the env checks them at the first reset).
 
     ``model_path``: an SB3 checkpoint (``.zip``, which contains pickled objects: load only
     checkpoints you trust; the ``.npz`` normalisation statistics next to it, or
@@ -76,11 +79,13 @@ def evaluate(
     without a display ``MUJOCO_GL=egl`` set before Python starts; checked first).
     Returns ``success_rate``, ``success_ci95`` (Wilson), ``successes``, ``episodes``,
     ``mean_return``, ``std_return``, ``mean_length``, ``std_length``, ``returns``, ``lengths``,
-    ``objects`` (grasp ids: the object of each episode).
+    ``objects`` (grasp ids: the object of each episode), ``seed`` and ``reset_options``.
     """
     from secr_env.policies.rollout import check_video_backend, make_env, run_episode, video_writer
 
     check_int("episodes", episodes, 1)
+    if reset_options is not None and not isinstance(reset_options, dict):
+        raise ValueError(f"invalid reset_options={reset_options!r}: allowed a dict or None")
     check_video_backend(video)
     policy = load_policy(
         model_path,
@@ -112,7 +117,7 @@ def evaluate(
                 writer.append_data(env.render())
 
         for i in range(episodes):
-            r = run_episode(env, policy, seed=seed + i, on_step=on_step)
+            r = run_episode(env, policy, seed=seed + i, options=reset_options, on_step=on_step)
             returns.append(r.episode_return)
             lengths.append(r.length)
             successes.append(r.success)
@@ -125,6 +130,7 @@ def evaluate(
         "env": env_id,
         "episodes": episodes,
         "seed": seed,
+        "reset_options": reset_options,
         "successes": k,
         "success_rate": k / episodes,
         "success_ci95": [lo, hi],
