@@ -9,9 +9,15 @@ import pytest
 
 import secr_env  # noqa: F401
 from secr_env.policies.scripted import GraspPolicy
-from secr_env.tasks.grasp import FULL_WRAP_RAD, REACH_SCALE_M, REWARD_TERMS, WRAP_GAP_M
+from secr_env.tasks.grasp import (
+    FULL_WRAP_RAD,
+    REACH_SCALE_M,
+    REWARD_TERMS,
+    SQUEEZE_SCALE_N,
+    WRAP_GAP_M,
+)
 
-DENSE = {"w_reach": 1.0, "w_wrap": 1.0, "w_motion": 1.0, "w_effort": 1.0}
+DENSE = {"w_reach": 1.0, "w_wrap": 1.0, "w_motion": 1.0, "w_effort": 1.0, "w_squeeze": 1.0}
 
 
 @pytest.fixture(scope="module")
@@ -84,10 +90,11 @@ def test_dense_terms_along_the_scripted_grasp(box_env):
     """Along the scripted box grasp: reach is -min(gap / 0.05 m, 1) and nearly 0 at contact
     (under 1 mm: the gap measures a disk as the sphere of its radius, not as its cylinder);
     wrap is min(angle / pi, 1) and positive while wrapped; motion and effort are penalties in
-    [-1, 0]; the terms sum to the reward."""
+    [-1, 0]; squeeze is min(contact force / 5 N, 1) before the release and 0 after, and
+    positive while the arm presses on the box; the terms sum to the reward."""
     _, info = box_env.reset(seed=1)
     policy = GraspPolicy.for_object("box", "secr")
-    touched = wrapped = False
+    touched = wrapped = squeezed = False
     for _ in range(250):
         _, reward, terminated, truncated, info = box_env.step(policy.action_at(info["time"]))
         terms = {k: info[f"reward_{k}"] for k in REWARD_TERMS}
@@ -95,23 +102,27 @@ def test_dense_terms_along_the_scripted_grasp(box_env):
         assert terms["reach"] == pytest.approx(-min(info["arm_gap"] / REACH_SCALE_M, 1.0))
         assert terms["wrap"] == pytest.approx(min(info["wrap_angle"] / FULL_WRAP_RAD, 1.0))
         assert -1.0 <= terms["motion"] <= 0.0 and -1.0 <= terms["effort"] <= 0.0
+        squeeze = 0.0 if info["released"] else min(info["contact_force"] / SQUEEZE_SCALE_N, 1.0)
+        assert terms["squeeze"] == pytest.approx(squeeze, abs=1e-12)
+        squeezed = squeezed or terms["squeeze"] > 0.5
         if info["contacts"] > 0:
             touched = True
             assert info["arm_gap"] < 1e-3 and terms["reach"] > -0.02
         wrapped = wrapped or info["wrap_angle"] > math.pi / 2
         if terminated or truncated:
             break
-    assert touched and wrapped and info["is_success"]
+    assert touched and wrapped and squeezed and info["is_success"]
 
 
 def test_dense_term_defaults():
-    """reach, wrap and motion are on by default (weights 0.1, 0.2, 0.1), effort is off."""
+    """reach, wrap and motion are on by default (weights 0.1, 0.2, 0.1), effort and squeeze
+    are off."""
     env = gym.make("SECR-Grasp-v0")
     _, info = env.reset(seed=0)
     _, _, _, _, info = env.step(np.zeros(3, dtype=np.float32))
     assert info["arm_gap"] > 0.0
     assert info["reward_reach"] == pytest.approx(-0.1 * min(info["arm_gap"] / REACH_SCALE_M, 1))
-    assert info["reward_effort"] == 0.0
+    assert info["reward_effort"] == 0.0 and info["reward_squeeze"] == 0.0
     assert info["reward_wrap"] == 0.0  # nothing near the object yet
     env.close()
 

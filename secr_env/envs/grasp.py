@@ -67,6 +67,9 @@ class GraspEnv(RollingDiskEnv):
     * ``motion = -w_motion * min(object speed / 0.1 m/s, 1)`` [0.1]: keep the object still.
     * ``held = w_held`` [1] per step while held after release.
     * ``effort = -w_effort * sum(tendon tensions) / (3 * max tension)`` [0]: tendon effort.
+    * ``squeeze = w_squeeze * min(contact force / 5 N, 1)`` [0] before release: how firmly
+      the arm presses on the object (the total robot-object normal force) when the support
+      goes.
     * ``control`` [0.01] as in BendEnv.
 
     ## Episode
@@ -93,6 +96,7 @@ class GraspEnv(RollingDiskEnv):
         w_wrap: float = 0.2,
         w_motion: float = 0.1,
         w_effort: float = 0.0,
+        w_squeeze: float = 0.0,
         robot: dict[str, Any] | None = None,
         observation: str = "full",
         **kwargs: Any,
@@ -110,6 +114,7 @@ class GraspEnv(RollingDiskEnv):
             motion=w_motion,
             held=w_held,
             effort=w_effort,
+            squeeze=w_squeeze,
             control=w_control,
         )
         self.object_choice = object

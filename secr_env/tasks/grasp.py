@@ -281,12 +281,26 @@ MAX_CONTACTS = 20
 #: Values of the grasp task's ``observation`` argument.
 OBSERVATIONS = ("full", "object")
 #: Reward terms, in the order they are summed.
-REWARD_TERMS = ("reach", "contact", "wrap", "drop", "motion", "held", "effort", "control")
+REWARD_TERMS = (
+    "reach",
+    "contact",
+    "wrap",
+    "drop",
+    "motion",
+    "held",
+    "effort",
+    "squeeze",
+    "control",
+)
 # Scales of the dense terms: the gap (m) at which reach saturates, the wrap angle (rad) that
 # counts as a full wrap, the object speed (m/s) at which motion saturates.
 REACH_SCALE_M = 0.05
 FULL_WRAP_RAD = math.pi
 MOTION_SCALE_M_S = 0.1
+# The robot-object normal force (N) at which the squeeze term saturates: below the 8.2 N mean
+# with which the closed-loop scripted grasp holds the largest boxes at release, 0.35 N the
+# mean of the learned grasps that lost them (docs/training.md); the box weighs about 0.4 N.
+SQUEEZE_SCALE_N = 5.0
 # A disk within this gap (m) of the object's box counts towards the wrap angle.
 WRAP_GAP_M = 0.005
 
@@ -633,6 +647,9 @@ class GraspTask(Task):
             "motion": -w["motion"] * np.minimum(speed / MOTION_SCALE_M_S, 1.0),
             "held": w["held"] * held.astype(float),
             "effort": -w["effort"] * sum3(tension) / (3.0 * self._max_tension),
+            # before the release only: a firm wrap when the support goes
+            "squeeze": w["squeeze"]
+            * np.where(released, 0.0, np.minimum(m["force"] / SQUEEZE_SCALE_N, 1.0)),
         }
         return terms, released & self.held[ids], lost
 
