@@ -39,7 +39,8 @@ import numpy as np
 
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
-from secr_env.tasks.grasp import OBJECTS, SIZE_SCALE_LIMITS
+from secr_env.policies.rollout import make_env
+from secr_env.tasks.grasp import OBJECTS
 from secr_env.training.evaluation import evaluate, run_config
 from secr_env.training.export import export_policy
 
@@ -115,14 +116,6 @@ def main() -> None:
     args = parser.parse_args()
     if args.jobs < 1:
         _fail(f"invalid --jobs {args.jobs}: allowed an integer >= 1")
-    screen_options = None
-    if args.screen_size_scale is not None:
-        lo, hi = SIZE_SCALE_LIMITS
-        if not lo <= args.screen_size_scale <= hi:
-            _fail(f"invalid --screen-size-scale {args.screen_size_scale}: allowed [{lo}, {hi}]")
-        if args.screen_object == "mouse" and args.screen_size_scale != 1.0:
-            _fail("invalid --screen-size-scale with --screen-object mouse: a mesh keeps its size")
-        screen_options = {"size_scale": args.screen_size_scale}
     for d in args.runs:
         if not d.is_dir():
             _fail(f"run directory {str(d)!r} does not exist")
@@ -138,6 +131,17 @@ def main() -> None:
     ]
     if not cands:
         _fail("no <algo>_<N>_steps.zip checkpoints between --min-steps and --max-steps")
+    screen_options = None
+    if args.screen_size_scale is not None:
+        screen_options = {"size_scale": args.screen_size_scale}
+        # the task's own check of its reset options (range; the mouse's mesh keeps its size)
+        probe = make_env(env_id, **env_kwargs, object=args.screen_object)
+        try:
+            probe.unwrapped.task.check_reset_options(screen_options)  # type: ignore[attr-defined]
+        except ValueError as exc:
+            _fail(f"invalid --screen-size-scale {args.screen_size_scale}: {exc}")
+        finally:
+            probe.close()
 
     rows: list[dict] = []
     pool: Executor = (
