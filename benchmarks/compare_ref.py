@@ -89,9 +89,11 @@ print(json.dumps({"cpu_s": (total - inner[0]) / (steps * k)}))
 def _run(tree: Path, env_id: str, steps: int, vector_k: int = 0) -> float:
     """CPU seconds of the child's loop (``vector_k`` 0) or host seconds per world step."""
     env = dict(os.environ, PYTHONPATH=str(tree), OMP_NUM_THREADS="1")
-    child = [_CHILD, env_id, str(steps)] if not vector_k else [_VECTOR_CHILD, env_id]
-    if vector_k:
-        child += [str(steps), str(vector_k)]
+    child = (
+        [_VECTOR_CHILD, env_id, str(steps), str(vector_k)]
+        if vector_k
+        else [_CHILD, env_id, str(steps)]
+    )
     out = subprocess.run(
         [sys.executable, "-c", *child],
         capture_output=True,

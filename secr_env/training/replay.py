@@ -11,8 +11,10 @@ checkpoint, at an interruption and at the end. Its size is about ``steps * n_env
 
 from __future__ import annotations
 
+import contextlib
 import os
 import zipfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -49,15 +51,23 @@ def save_replay_buffer(buffer: Any, path: str | os.PathLike[str], num_timesteps:
     return path
 
 
-def replay_buffer_steps(path: str | os.PathLike[str]) -> int:
-    """The step count stamped on a replay buffer file (ValueError for a file that is not one)."""
+@contextlib.contextmanager
+def _opened(path: str | os.PathLike[str]) -> Iterator[Any]:
+    """``np.load(path)`` without pickles; a file that cannot be read as one (or lacks a key
+    read inside the block) is a ValueError naming it."""
     try:
         with np.load(path, allow_pickle=False) as z:
-            return int(z["num_timesteps"])
+            yield z
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
         raise ValueError(
             f"{path} is not a valid replay buffer file: {type(exc).__name__}: {exc}"
         ) from exc
+
+
+def replay_buffer_steps(path: str | os.PathLike[str]) -> int:
+    """The step count stamped on a replay buffer file (ValueError for a file that is not one)."""
+    with _opened(path) as z:
+        return int(z["num_timesteps"])
 
 
 def load_replay_buffer(buffer: Any, path: str | os.PathLike[str]) -> int:
@@ -68,13 +78,8 @@ def load_replay_buffer(buffer: Any, path: str | os.PathLike[str]) -> int:
         ValueError: a file that is not a replay buffer, or one whose size, spaces or number
             of envs differ from ``buffer``'s (named in the message).
     """
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            data = {k: z[k] for k in z.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-        raise ValueError(
-            f"{path} is not a valid replay buffer file: {type(exc).__name__}: {exc}"
-        ) from exc
+    with _opened(path) as z:
+        data = {k: z[k] for k in z.files}
     missing = {"pos", "full", "buffer_size", "num_timesteps", "observations"} - set(data)
     if missing:
         raise ValueError(f"{path} is not a valid replay buffer file: no {sorted(missing)}")
