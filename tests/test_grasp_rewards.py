@@ -201,6 +201,31 @@ def test_every_design_starts_clear_of_the_arm_under_every_draw(env_id):
     env.close()
 
 
+def test_size_range_sets_the_draw_and_refuses_starts_inside_the_arm():
+    """``size_range`` is the range of the box's size draw (a one-point range gives exactly that
+    size); a range whose largest box could start inside the straight arm, or a malformed one,
+    is refused at construction with the parameter named."""
+    from secr_env.tasks.grasp import SIZE_RANGE
+
+    env = gym.make("SECR-Grasp-v0", object="box", size_range=(1.05, 1.05))
+    u = env.unwrapped
+    h = u.objects["box"]
+    for seed in (0, 1):
+        env.reset(seed=seed)
+        np.testing.assert_allclose(u.model.geom_size[h.geom], 1.05 * np.asarray(h.base_size))
+    env.close()
+    # The default range leaves every object clear (the worst-corner check above), with margin.
+    default = gym.make("SECR-Grasp-v0")
+    assert default.unwrapped.size_range == SIZE_RANGE
+    assert min(default.unwrapped.task.worst_start_clearance_m(default.unwrapped.model).values()) > 0
+    default.close()
+    with pytest.raises(ValueError, match=r"size_range=\[0.9, 1.3\].*box.*inside the arm"):
+        gym.make("SECR-Grasp-v0", size_range=(0.9, 1.3))
+    for bad in ((1.1, 0.9), (0.0, 1.0), (0.9, float("nan")), (1.0,), "big"):
+        with pytest.raises(ValueError, match=r"invalid size_range=.*allowed \(low, high\)"):
+            gym.make("SECR-Grasp-v0", size_range=bad)
+
+
 def test_a_start_inside_the_arm_is_refused():
     """An offset that puts the object into the arm is a clear error naming the options; the
     same environment then resets and steps normally. (The env is reset once first: gymnasium's

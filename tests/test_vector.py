@@ -167,7 +167,8 @@ BATCHED_CASES = [
     (
         "CCECR-Grasp-v0",
         {"grasp_time_s": 1.5, "hold_time_s": 1.0, "w_control": 0.5, "w_reach": 0.1}
-        | {"w_wrap": 0.2, "w_motion": 0.1, "w_effort": 0.1, "w_squeeze": 0.1},  # every dense term
+        | {"w_wrap": 0.2, "w_motion": 0.1, "w_effort": 0.1, "w_squeeze": 0.1}  # every dense term
+        | {"size_range": (0.95, 1.12)},  # a task parameter the batched task must carry over
         200,
     ),
 ]

@@ -15,11 +15,29 @@ from secr_env.tasks.grasp import (
     MAX_CONTACTS,
     OBJECTS,
     OBSERVATIONS,
+    SIZE_RANGE,
+    SIZE_SCALE_LIMITS,
     GraspTask,
     design_key,
 )
 
 __all__ = ["HELD_MAX_DISPLACEMENT_M", "MAX_CONTACTS", "OBSERVATIONS", "GraspEnv"]
+
+
+def check_size_range(value: Any) -> tuple[float, float]:
+    """``value`` as a size range ``(low, high)``: two reals in :data:`SIZE_SCALE_LIMITS`
+    (multiples of nominal), ``low <= high``."""
+    lo_lim, hi_lim = SIZE_SCALE_LIMITS
+    allowed = f"(low, high) with {lo_lim:g} <= low <= high <= {hi_lim:g}"
+    try:
+        lo, hi = value
+        lo = check_real("size_range", lo, lo_lim, hi_lim, lo_open=False)
+        hi = check_real("size_range", hi, lo_lim, hi_lim, lo_open=False)
+    except (TypeError, ValueError):
+        raise ValueError(f"invalid size_range={value!r}: allowed {allowed}") from None
+    if lo > hi:
+        raise ValueError(f"invalid size_range={value!r}: allowed {allowed}")
+    return lo, hi
 
 
 class GraspEnv(RollingDiskEnv):
@@ -30,7 +48,10 @@ class GraspEnv(RollingDiskEnv):
     support beside the hanging robot, inside the region its curl sweeps. During the grasp phase
     (``grasp_time_s``, default 3 s) the robot wraps it; then the support is taken away and the
     object must stay held, touching nothing but the robot, for the hold phase (``hold_time_s``,
-    default 2 s). Sizes, masses and randomisation ranges: :mod:`secr_env.tasks.grasp`.
+    default 2 s). Sizes, masses and randomisation ranges: :mod:`secr_env.tasks.grasp`;
+    ``size_range`` (default ``(0.9, 1.1)``) widens or narrows the size draw of the box, duster
+    and cylinder (multiples of nominal, within [0.1, 5]); a range whose largest object could
+    start inside the straight arm is refused (ValueError).
 
     The grasp environments use the ``uniform`` stiffness law by default (the paper's embodied
     curve): with the ``material`` law the tip curls into a tight coil before the middle bends,
@@ -97,6 +118,7 @@ class GraspEnv(RollingDiskEnv):
         w_motion: float = 0.1,
         w_effort: float = 0.0,
         w_squeeze: float = 0.0,
+        size_range: tuple[float, float] = SIZE_RANGE,
         robot: dict[str, Any] | None = None,
         observation: str = "full",
         **kwargs: Any,
@@ -121,11 +143,20 @@ class GraspEnv(RollingDiskEnv):
         if not isinstance(randomize, (bool, np.bool_)):
             raise ValueError(f"invalid randomize={randomize!r}: allowed True or False")
         self.randomize = bool(randomize)
+        self.size_range = check_size_range(size_range)
         self.grasp_time_s, self.hold_time_s = float(grasp_time_s), float(hold_time_s)
         merged = {"stiffness_law": "uniform", **(robot or {})}
         super().__init__(variant=variant, robot=merged, scene="grasp_scene.xml", **kwargs)
         self._init_kwargs["robot"] = dict(robot or {})
         self.objects = self.task.objects
+        inside = {n: c for n, c in self.task.worst_start_clearance_m(self.model).items() if c <= 0}
+        if inside:
+            first, clear = next(iter(inside.items()))
+            raise ValueError(
+                f"invalid size_range={list(self.size_range)}: at size {self.size_range[1]:g} "
+                f"the {first} can start {-clear * 1e3:.1f} mm inside the arm's straight rest "
+                f"pose; allowed: a largest size that leaves every object clear of the arm"
+            )
 
     DOMAIN_RANDOMIZATION_KEYS = (*RollingDiskEnv.DOMAIN_RANDOMIZATION_KEYS, "object_mass")
 
@@ -151,6 +182,7 @@ class GraspEnv(RollingDiskEnv):
             self.object_choice,
             self.randomize,
             {name: d.pos_m for name, d in designs.items()},
+            self.size_range,
         )
 
     # World 0's task state, by name.
@@ -177,6 +209,7 @@ class GraspEnv(RollingDiskEnv):
         return super()._extra_kwargs() | {
             "object": self.object_choice,
             "randomize": self.randomize,
+            "size_range": self.size_range,
             "grasp_time_s": self.grasp_time_s,
             "hold_time_s": self.hold_time_s,
             "observation": self.observation_mode,

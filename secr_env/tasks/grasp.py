@@ -22,6 +22,7 @@ but do not collide, so the arm can wrap freely.
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -344,6 +345,8 @@ class GraspTask(Task):
         choice: the object of every episode (a name of :data:`OBJECTS` or ``"random"``).
         randomize: randomise the object's pose, size and mass at reset.
         nominal: each object's nominal centre, m, world frame (``GRASP_DESIGNS``).
+        size_range: (low, high) of the randomised size factor of the box, duster and cylinder
+            (multiples of nominal, drawn uniformly; :data:`SIZE_RANGE` by default).
     """
 
     REWARD_TERMS = REWARD_TERMS
@@ -375,7 +378,9 @@ class GraspTask(Task):
         choice: str,
         randomize: bool,
         nominal: dict[str, tuple[float, float, float]],
+        size_range: tuple[float, float] = SIZE_RANGE,
     ) -> None:
+        self.size_range = (float(size_range[0]), float(size_range[1]))
         self.grasp_time_s = float(grasp_time_s)
         self.episode_s = float(grasp_time_s + hold_time_s)
         self.observation_mode = observation
@@ -391,6 +396,7 @@ class GraspTask(Task):
             choice=choice,
             randomize=randomize,
             nominal=nominal,
+            size_range=self.size_range,
         )
         self.objects = {n: ObjectHandles.find(model, n) for n in OBJECTS}
         handles = [self.objects[n] for n in OBJECTS]
@@ -503,7 +509,7 @@ class GraspTask(Task):
         size_scale = mass_scale = 1.0
         if self.randomize:
             pos = pos + rng.uniform(-1.0, 1.0, 3) * POS_NOISE_M
-            size_scale = float(rng.uniform(*SIZE_RANGE))
+            size_scale = float(rng.uniform(*self.size_range))
             mass_scale = float(rng.uniform(*MASS_RANGE))
         if "size_scale" in options:
             size_scale = float(options["size_scale"])
@@ -540,6 +546,24 @@ class GraspTask(Task):
         straight rest pose at reset); runs MuJoCo's kinematics on ``data`` first."""
         mujoco.mj_kinematics(model, data)
         return start_clearance_m(model, data, self._disk_geoms, self.objects[active].geom)
+
+    def worst_start_clearance_m(self, model: mujoco.MjModel) -> dict[str, float]:
+        """Each object's smallest clearance (m, :func:`start_clearance_m`) to the straight rest
+        arm over the randomisation's worst corners: :data:`POS_NOISE_M` towards the arm and
+        either way in y and z, at the largest size of ``size_range`` (the mouse keeps its
+        size). Works on a copy of ``model`` (``model`` is left as it is)."""
+        model = copy.copy(model)
+        data = mujoco.MjData(model)  # qpos0: the straight rest pose
+        worst: dict[str, float] = {}
+        for name in OBJECTS:
+            scale = 1.0 if name == "mouse" else self.size_range[1]
+            clear = math.inf
+            for dy, dz in ((-1, -1), (-1, 1), (1, -1), (1, 1)):
+                pos = np.array(self.nominal[name]) + POS_NOISE_M * [-1, dy, dz]
+                configure_objects(model, data, self.objects, name, pos, scale, 1.0)
+                clear = min(clear, self.clearance_m(model, data, name))
+            worst[name] = clear
+        return worst
 
     # --- release -----------------------------------------------------------------------------
     def scene_changes(self, ids: np.ndarray, time: np.ndarray) -> np.ndarray:
