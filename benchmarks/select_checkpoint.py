@@ -14,6 +14,10 @@ then the best ``--top`` of them on all four objects with ``--episodes`` seeds. A
 ranks by its worst object, then by its mean. ``--screen-size-scale 1.1`` screens at the top of
 the object's size draw, where the SECR grasp checkpoints differ most (docs/training.md).
 
+The env is the runs' recorded one (their ``env_kwargs``); ``--env-kwargs JSON`` scores on
+another, e.g. ``'{}'`` for the registered defaults when a run trained on a wider size draw
+(``size_range``) or other reward weights, and is needed when the runs recorded different ones.
+
 ``--jobs N`` scores in N worker processes (the scores do not depend on it: every evaluation
 is seeded on its own).
 
@@ -109,6 +113,14 @@ def main() -> None:
         help="screen at this object size (the reset option size_scale, e.g. 1.1: the top of "
         "the size draw, where the grasp checkpoints differ most); default: the random draw",
     )
+    parser.add_argument(
+        "--env-kwargs",
+        default=None,
+        metavar="JSON",
+        help="score on the env with these kwargs (a JSON object, e.g. '{}' for the registered "
+        "defaults) instead of those the runs recorded; needed when the runs recorded "
+        "different ones",
+    )
     parser.add_argument("--top", type=int, default=3)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--jobs", type=int, default=1, help="worker processes")
@@ -124,8 +136,27 @@ def main() -> None:
     if len(env_ids) != 1 or None in env_ids:
         _fail(f"the runs must share one recorded env id, found {sorted(map(str, env_ids))}")
     env_id = env_ids.pop()
-    env_kwargs = dict(configs[0].get("env_kwargs") or {})
+    if args.env_kwargs is not None:
+        try:
+            env_kwargs = json.loads(args.env_kwargs)
+        except ValueError as exc:
+            _fail(f"invalid --env-kwargs {args.env_kwargs!r}: not valid JSON ({exc})")
+        if not isinstance(env_kwargs, dict):
+            _fail(f"invalid --env-kwargs {args.env_kwargs!r}: allowed a JSON object")
+    else:
+        recorded = [c.get("env_kwargs") or {} for c in configs]
+        if any(r != recorded[0] for r in recorded):
+            _fail(
+                "the runs recorded different env kwargs "
+                f"({', '.join(json.dumps(r) for r in recorded)}): pass --env-kwargs to score "
+                "them on one env"
+            )
+        env_kwargs = dict(recorded[0])
     env_kwargs.pop("object", None)
+    try:  # the env's own checks, before any export
+        make_env(env_id, **env_kwargs, object=args.screen_object).close()
+    except (TypeError, ValueError) as exc:
+        _fail(f"invalid env kwargs {json.dumps(env_kwargs)}: {exc}")
     cands = [
         (d, n, p) for d in args.runs for n, p in checkpoints(d, args.min_steps, args.max_steps)
     ]
@@ -195,6 +226,7 @@ def main() -> None:
         out = {
             "env": env_id,
             "validation_seeds": [args.seed, last_seed],
+            "env_kwargs": env_kwargs,
             "screen_object": args.screen_object,
             "screen_reset_options": screen_options,
             "screened": rows,

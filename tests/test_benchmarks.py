@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import math
+import shutil
 import sys
 from pathlib import Path
 
@@ -339,6 +340,30 @@ def test_select_checkpoint_scores_every_checkpoint_per_object(tmp_path, monkeypa
         with pytest.raises(SystemExit) as exc:
             select_checkpoint.main()
         assert exc.value.code == 2 and "--screen-size-scale" in capsys.readouterr().err
+    # bad --env-kwargs, and runs that recorded different env kwargs without it
+    for bad in ("{not json", "[1]", '{"size_range": [0.9, 3.0]}', '{"no_such_kwarg": 1}'):
+        monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", str(run), "--env-kwargs", bad])
+        with pytest.raises(SystemExit) as exc:
+            select_checkpoint.main()
+        assert exc.value.code == 2
+        err = capsys.readouterr().err
+        assert err.startswith("secr-env: error: invalid") and err.count("\n") == 1, err
+    other = tmp_path / "logs" / "wider"
+    shutil.copytree(run, other)
+    cfg_file = other / "config.json"
+    recorded = json.loads(cfg_file.read_text())
+    recorded["args"]["env_kwargs"] = {"size_range": [0.9, 1.15]}
+    cfg_file.write_text(json.dumps(recorded))
+    monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", str(run), str(other)])
+    with pytest.raises(SystemExit) as exc:
+        select_checkpoint.main()
+    assert exc.value.code == 2 and "--env-kwargs" in capsys.readouterr().err
+    argv = [str(run), str(other), "--screen-episodes", "1", "--episodes", "1", "--top", "1"]
+    argv += ["--min-steps", "128", "--env-kwargs", "{}"]
+    monkeypatch.setattr(sys, "argv", ["select_checkpoint.py", *argv, "--json", str(out)])
+    select_checkpoint.main()
+    record = json.loads(out.read_text())
+    assert record["env_kwargs"] == {} and len(record["screened"]) == 2
     # the screen at the top of the size draw is recorded with the scores
     argv = [str(run), "--screen-episodes", "1", "--episodes", "1", "--top", "1"]
     argv += ["--screen-size-scale", "1.1", "--min-steps", "128"]
