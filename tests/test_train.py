@@ -130,6 +130,30 @@ def test_resume_continues_timesteps(smoke_run: Path, tmp_path: Path):
     assert json.loads((result.run_dir / "config.json").read_text())["resumed_at_timesteps"] == 128
 
 
+def test_resume_applies_the_optimiser_overrides_and_refuses_the_others(
+    smoke_run: Path, tmp_path: Path
+):
+    """``hyperparams`` on a resume change the optimiser's settings of the loaded model (they
+    were silently ignored before); keys that shape the checkpoint (here the rollout length)
+    are refused before any work, naming the allowed ones."""
+    ckpt = smoke_run / "ppo_128_steps.zip"
+    assert load_model(ckpt).learning_rate != 1e-5
+    result = train(
+        _config(
+            tmp_path,
+            resume=str(ckpt),
+            timesteps=64,
+            hyperparams={"learning_rate": 1e-5, "n_epochs": 2, "clip_range": 0.05},
+        )
+    )
+    model = load_model(result.model_path)
+    assert model.learning_rate == 1e-5 and model.n_epochs == 2
+    assert model.lr_schedule(0.5) == 1e-5 and model.clip_range(0.5) == 0.05
+    with pytest.raises(ValueError, match=r"invalid hyperparams \['n_steps'\] with resume.*allowed"):
+        train(_config(tmp_path / "b", resume=str(ckpt), hyperparams={"n_steps": 32}))
+    assert not (tmp_path / "b" / "logs").exists()
+
+
 def test_resume_into_the_same_run_keeps_its_history(tmp_path: Path):
     first = train(_config(tmp_path, timesteps=256, save_freq=128, eval_freq=128, eval_episodes=2))
     run = first.run_dir

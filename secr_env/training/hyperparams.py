@@ -248,6 +248,43 @@ def algo_kwargs(algo: str, params: dict[str, Any], n_actions: int) -> dict[str, 
     return kwargs
 
 
+#: The algorithm keys that ``--hyperparams`` may change on a resumed run: the optimiser's and
+#: the loss's settings. The others shape what the checkpoint holds (the network, the buffers,
+#: the exploration noise) and stay the checkpoint's.
+RESUME_KEYS = {
+    "ppo": (
+        "learning_rate",
+        "clip_range",
+        "ent_coef",
+        "vf_coef",
+        "max_grad_norm",
+        "n_epochs",
+        "batch_size",
+        "target_kl",
+        "gamma",
+        "gae_lambda",
+    ),
+    "sac": ("learning_rate", "gamma", "tau", "batch_size", "gradient_steps"),
+    "td3": ("learning_rate", "gamma", "tau", "batch_size", "gradient_steps"),
+}
+
+
+def resume_overrides(algo: str, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The ``custom_objects`` that apply the ``--hyperparams`` overrides ``overrides`` to a
+    resumed model (schedules made functions). Trainer keys (:data:`TRAINER_KEYS`) are not the
+    model's and are left out. ValueError for an algorithm key outside :data:`RESUME_KEYS`,
+    which a resume cannot change (before, every override was silently ignored on resume)."""
+    algo_keys = {k: v for k, v in overrides.items() if k not in TRAINER_KEYS}
+    allowed = RESUME_KEYS.get(algo, ())
+    refused = sorted(set(algo_keys) - set(allowed))
+    if refused:
+        raise ValueError(
+            f"invalid hyperparams {refused} with resume: a resumed {algo} keeps its "
+            f"checkpoint's; allowed {list(allowed)}"
+        )
+    return algo_kwargs(algo, algo_keys, 0)
+
+
 def check_algo_keys(algo: str, params: dict[str, Any], source: str = "hyper-parameters") -> None:
     """ValueError for a key that is neither a trainer key (:data:`TRAINER_KEYS`) nor a
     keyword argument of the algorithm's constructor, or that only rl-zoo3 runs (checked before

@@ -27,6 +27,7 @@ from secr_env.training.hyperparams import (
     check_algo_keys,
     load_hyperparams,
     normalize_settings,
+    resume_overrides,
     wrapper_specs,
 )
 from secr_env.training.replay import (
@@ -393,6 +394,8 @@ def train(cfg: TrainConfig) -> TrainResult:
             "tensorboard=True needs the tensorboard package: pip install -e '.[train]'"
         )
     hp = cfg.resolved_hyperparams()
+    if cfg.resume is not None:
+        resume_overrides(cfg.algo, cfg.hyperparams)  # refused keys fail before any work
     timesteps = int(cfg.timesteps if cfg.timesteps is not None else hp["n_timesteps"])
     n_envs = int(cfg.n_envs if cfg.n_envs is not None else hp.get("n_envs", 1))
     normalize, norm_kwargs = normalize_settings(hp)
@@ -456,7 +459,10 @@ def _train_in(
             )
         tb_dir = str(run_dir / "tensorboard") if cfg.tensorboard else None
         if cfg.resume is not None:
-            model = load_model(cfg.resume, cfg.algo, env=venv, device=cfg.device)
+            overrides = resume_overrides(cfg.algo, cfg.hyperparams)
+            model = load_model(
+                cfg.resume, cfg.algo, env=venv, device=cfg.device, custom_objects=overrides
+            )
             model.tensorboard_log = tb_dir
             model.set_random_seed(cfg.seed)
             _resume_replay_buffer(model, Path(cfg.resume).parent / REPLAY_BUFFER_FILE)
