@@ -174,6 +174,12 @@ def main() -> None:
         finally:
             probe.close()
 
+    names = [d.name for d in args.runs]
+    # run directories of one id and seed share a name: then their parent tells them apart
+    label = {
+        str(d): d.name if names.count(d.name) == 1 else f"{d.parent.name}/{d.name}"
+        for d in args.runs
+    }
     rows: list[dict] = []
     pool: Executor = (
         _Serial()
@@ -193,7 +199,7 @@ def main() -> None:
             rate = fut.result()
             rows.append({"run": str(d), "steps": n, "checkpoint": str(p), "screen": rate})
             at = "" if screen_options is None else f" at size x{args.screen_size_scale:g}"
-            print(f"{d.name} {n:>8d}: {args.screen_object}{at} {rate:.2f}", flush=True)
+            print(f"{label[str(d)]} {n:>8d}: {args.screen_object}{at} {rate:.2f}", flush=True)
         best = sorted(rows, key=lambda r: (-r["screen"], r["steps"]))[: args.top]
         per_object = [
             {
@@ -214,13 +220,13 @@ def main() -> None:
             r["per_object"] = {o: fut.result() for o, fut in futs.items()}
             v = list(r["per_object"].values())
             r["worst"], r["mean"] = min(v), float(np.mean(v))
-            print(f"{Path(r['run']).name} {r['steps']:>8d}: {r['per_object']}", flush=True)
+            print(f"{label[r['run']]} {r['steps']:>8d}: {r['per_object']}", flush=True)
     best.sort(key=lambda r: (-r["worst"], -r["mean"], r["steps"]))
     print("| run | steps | " + " | ".join(OBJECTS) + " |")
     print("|---|---:|" + "---:|" * len(OBJECTS))
     for r in best:
         cells = " | ".join(f"{r['per_object'][o]:.2f}" for o in OBJECTS)
-        print(f"| {Path(r['run']).name} | {r['steps']} | {cells} |")
+        print(f"| {label[r['run']]} | {r['steps']} | {cells} |")
     if args.json:
         last_seed = args.seed + max(args.episodes, args.screen_episodes) - 1
         out = {

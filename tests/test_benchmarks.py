@@ -348,7 +348,7 @@ def test_select_checkpoint_scores_every_checkpoint_per_object(tmp_path, monkeypa
         assert exc.value.code == 2
         err = capsys.readouterr().err
         assert err.startswith("secr-env: error: invalid") and err.count("\n") == 1, err
-    other = tmp_path / "logs" / "wider"
+    other = tmp_path / "wider" / run.name  # same name: labelled by the parent
     shutil.copytree(run, other)
     cfg_file = other / "config.json"
     recorded = json.loads(cfg_file.read_text())
@@ -364,6 +364,8 @@ def test_select_checkpoint_scores_every_checkpoint_per_object(tmp_path, monkeypa
     select_checkpoint.main()
     record = json.loads(out.read_text())
     assert record["env_kwargs"] == {} and len(record["screened"]) == 2
+    printed = capsys.readouterr().out
+    assert f"logs/{run.name}" in printed and f"wider/{run.name}" in printed
     # the screen at the top of the size draw is recorded with the scores
     argv = [str(run), "--screen-episodes", "1", "--episodes", "1", "--top", "1"]
     argv += ["--screen-size-scale", "1.1", "--min-steps", "128"]
