@@ -137,20 +137,25 @@ def test_export_matches_sb3_predict(tmp_path, algo):
 
 # --- the shipped grasp policy ---------------------------------------------------------------
 def test_shipped_grasp_policy_gives_the_actions_it_always_gave():
-    """The shipped file still loads and gives the actions recorded before the Policy protocol
-    (float32 of a float64 forward pass; 1e-6 allows another BLAS's rounding)."""
+    """The shipped file loads and gives the actions recorded when it was shipped (float32 of a
+    float64 forward pass; 1e-6 allows another BLAS's rounding)."""
     from secr_env.policies import Policy, run_episode
 
     actor = load_shipped("SECR-Grasp-v0")
     assert isinstance(actor, Policy)
     obs = np.linspace(-1, 1, actor.obs_dim)
-    expected = [0.5323318243026733, -0.1516191065311432, -0.025645829737186432]
+    expected = [0.06667780131101608, 0.1383618414402008, -0.3453885316848755]
     np.testing.assert_allclose(actor.act(obs), expected, rtol=0, atol=1e-6)
     np.testing.assert_array_equal(actor.act(obs, {"time": 0.0}), actor.act(obs))
     env = gym.make("SECR-Grasp-v0", **actor.metadata["env_kwargs"])
     first = []
     run_episode(env, actor, seed=1000, max_steps=1, on_step=lambda s: first.append(s.action))
-    np.testing.assert_allclose(first[0], [-0.950322151184082, -1.0, -1.0], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(
+        first[0],
+        [0.710501492023468, -0.0005383729585446417, -0.0734814703464508],
+        rtol=0,
+        atol=1e-6,
+    )
 
 
 def test_loaded_policies_are_policies(tmp_path):
@@ -159,8 +164,8 @@ def test_loaded_policies_are_policies(tmp_path):
 
     loaded = load_policy("shipped", "SECR-Grasp-v0")
     assert isinstance(loaded, Policy) and loaded.env_id == "SECR-Grasp-v0"
-    assert loaded.env_kwargs == {"observation": "object"}
-    obs = np.linspace(-1, 1, 12)
+    assert loaded.env_kwargs == {}  # the registered env: full observation, random object
+    obs = np.linspace(-1, 1, load_shipped("SECR-Grasp-v0").obs_dim)
     np.testing.assert_array_equal(loaded.act(obs), load_shipped("SECR-Grasp-v0").act(obs))
     with pytest.raises(ValueError, match="env id"):
         load_policy("shipped")
@@ -215,7 +220,7 @@ def test_evaluate_applies_reset_options_to_every_episode(capsys):
     from secr_env.cli import main
     from secr_env.training.evaluation import evaluate
 
-    kw = {"observation": "object", "object": "random"}
+    kw = {"object": "random"}
     r = evaluate(
         "shipped",
         "SECR-Grasp-v0",
