@@ -153,10 +153,6 @@ def main() -> None:
             )
         env_kwargs = dict(recorded[0])
     env_kwargs.pop("object", None)
-    try:  # the env's own checks, before any export
-        make_env(env_id, **env_kwargs, object=args.screen_object).close()
-    except (TypeError, ValueError) as exc:
-        _fail(f"invalid env kwargs {json.dumps(env_kwargs)}: {exc}")
     cands = [
         (d, n, p) for d in args.runs for n, p in checkpoints(d, args.min_steps, args.max_steps)
     ]
@@ -165,14 +161,17 @@ def main() -> None:
     screen_options = None
     if args.screen_size_scale is not None:
         screen_options = {"size_scale": args.screen_size_scale}
-        # the task's own check of its reset options (range; the mouse's mesh keeps its size)
+    try:  # the env's own checks of its kwargs, before any export
         probe = make_env(env_id, **env_kwargs, object=args.screen_object)
-        try:
+    except (TypeError, ValueError) as exc:
+        _fail(f"invalid env kwargs {json.dumps(env_kwargs)}: {exc}")
+    try:  # and the task's of the screen's reset options (range; the mouse keeps its size)
+        if screen_options is not None:
             probe.unwrapped.task.check_reset_options(screen_options)  # type: ignore[attr-defined]
-        except ValueError as exc:
-            _fail(f"invalid --screen-size-scale {args.screen_size_scale}: {exc}")
-        finally:
-            probe.close()
+    except ValueError as exc:
+        _fail(f"invalid --screen-size-scale {args.screen_size_scale}: {exc}")
+    finally:
+        probe.close()
 
     names = [d.name for d in args.runs]
     # run directories of one id and seed share a name: then their parent tells them apart

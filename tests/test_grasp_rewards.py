@@ -179,25 +179,15 @@ def test_every_design_starts_clear_of_the_arm_under_every_draw(env_id):
     larger) every object of ``GRASP_DESIGNS`` starts clear of the straight arm: a start inside
     it would be pushed out by the full contact stiffness and, held by the clamp, load the arm
     (the earlier CCECR designs started 0-5 mm inside it, up to 11 mm under randomisation)."""
-    from secr_env.tasks.grasp import (
-        GRASP_DESIGNS,
-        POS_NOISE_M,
-        SIZE_RANGE,
-        configure_objects,
-        design_key,
-    )
+    from secr_env.tasks.grasp import GRASP_DESIGNS, SIZE_RANGE, design_key
 
     env = gym.make(env_id, randomize=False)
     u = env.unwrapped
-    env.reset(seed=0)
-    for obj, design in GRASP_DESIGNS[design_key(u.params)].items():
-        scale = 1.0 if obj == "mouse" else SIZE_RANGE[1]
-        worst = np.inf
-        for dy, dz in ((-1, -1), (-1, 1), (1, -1), (1, 1)):
-            pos = np.array(design.pos_m) + POS_NOISE_M * [-1, dy, dz]
-            configure_objects(u.model, u.data, u.objects, obj, pos, scale, 1.0)
-            worst = min(worst, u.task.clearance_m(u.model, u.data, obj))
-        assert worst > 0.0, (obj, worst)
+    assert u.task.size_range == SIZE_RANGE
+    worst = u.task.worst_start_clearance_m(u.model)  # those corners, on a copy of the model
+    assert set(worst) == set(GRASP_DESIGNS[design_key(u.params)])
+    for obj, clear in worst.items():
+        assert clear > 0.0, (obj, clear)
     env.close()
 
 
@@ -214,10 +204,8 @@ def test_size_range_sets_the_draw_and_refuses_starts_inside_the_arm():
         env.reset(seed=seed)
         np.testing.assert_allclose(u.model.geom_size[h.geom], 1.05 * np.asarray(h.base_size))
     env.close()
-    # The default range leaves every object clear (the worst-corner check above), with margin.
     default = gym.make("SECR-Grasp-v0")
     assert default.unwrapped.size_range == SIZE_RANGE
-    assert min(default.unwrapped.task.worst_start_clearance_m(default.unwrapped.model).values()) > 0
     default.close()
     with pytest.raises(ValueError, match=r"size_range=\[0.9, 1.3\].*box.*inside the arm"):
         gym.make("SECR-Grasp-v0", size_range=(0.9, 1.3))

@@ -149,7 +149,13 @@ class GraspEnv(RollingDiskEnv):
         super().__init__(variant=variant, robot=merged, scene="grasp_scene.xml", **kwargs)
         self._init_kwargs["robot"] = dict(robot or {})
         self.objects = self.task.objects
-        inside = {n: c for n, c in self.task.worst_start_clearance_m(self.model).items() if c <= 0}
+        # A draw no larger than the default's starts clear (tested); only a larger top can not.
+        worst = (
+            self.task.worst_start_clearance_m(self.model)
+            if self.size_range[1] > SIZE_RANGE[1]
+            else {}
+        )
+        inside = {n: c for n, c in worst.items() if c <= 0}
         if inside:
             first, clear = next(iter(inside.items()))
             raise ValueError(
