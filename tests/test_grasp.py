@@ -1,6 +1,7 @@
 """Grasp environment and scripted policies."""
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 import pytest
 
@@ -13,7 +14,7 @@ from secr_env.policies import (
     UncurlPolicy,
     run_episode,
 )
-from secr_env.tasks.grasp import MASS_RANGE, OBJECTS
+from secr_env.tasks.grasp import MASS_RANGE, OBJECTS, add_contact_sensors
 
 
 def _episode(env, policy, seed):
@@ -65,27 +66,60 @@ def test_without_grasp_the_object_falls():
 
 
 @pytest.mark.parametrize("obj", OBJECTS)
-def test_parked_objects_stay_parked_and_touch_nothing(obj):
-    """Objects not in use float where they are parked (gravity compensation), touching nothing,
-    through a whole scripted grasp of ``obj`` (they keep their collision filters).
-
-    A regression test: with gravcomp set only at run time, MuJoCo's ngravcomp was 0 and the
-    parked objects fell for ever (20 m after 2 s). Tolerance 1e-9 m: they must not move at all.
-    """
+def test_parked_objects_ride_massless_and_touch_nothing(obj):
+    """The objects not in use ride 2 m above the active one (in the free body's frame), with no
+    mass, touching nothing, through a whole scripted grasp of ``obj`` (they keep their
+    collision filters). The scene has one free body for all four objects: nv is the robot's
+    plus 6 (was plus 24 with a free body per object)."""
     env = gym.make("SECR-Grasp-v0", object=obj)
     u = env.unwrapped
     env.reset(seed=0)
-    assert u.model.ngravcomp >= len(OBJECTS)
+    bend = gym.make("SECR-Bend-v0").unwrapped  # the robot alone
+    assert u.model.nv == bend.model.nv + 6
+    assert int(np.sum(u.model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)) == 1
+    active = u.objects[obj]
     parked = [h for name, h in u.objects.items() if name != obj]
     parked_geoms = {h.geom for h in parked}
+    assert u.model.body_mass[active.body] > 0
+    np.testing.assert_array_equal(u.model.body_pos[active.body], 0.0)
     pol = GraspPolicy.for_object(obj, "secr")
     for _ in range(250):
         env.step(pol.action_at(u.data.time))
         touching = {int(g) for c in u.data.contact[: u.data.ncon] for g in c.geom}
         assert not touching & parked_geoms
-    for h in parked:
-        np.testing.assert_allclose(u.data.qpos[h.qpos : h.qpos + 3], h.park_pos, atol=1e-9)
-        np.testing.assert_allclose(u.data.qvel[h.qvel : h.qvel + 6], 0.0, atol=1e-9)
+        for h in parked:
+            assert u.model.body_mass[h.body] == 0.0
+            # 2 m above the active object, along the free body's z axis
+            offset = u.data.xpos[h.body] - u.data.xpos[active.body]
+            assert np.linalg.norm(offset) == pytest.approx(2.0, abs=1e-9)
+            assert u.data.xpos[h.body][2] > 1.0
+
+
+def test_a_parked_object_that_touches_anything_ends_the_hold():
+    """A parked object can touch something only if the active one tumbled (it rides on it):
+    such a contact counts as the object touching something other than the robot (lost),
+    in the single env's contact lists and in the batched env's contact sensors alike."""
+    for contact_sensors in (False, True):
+        hook = add_contact_sensors if contact_sensors else None
+        env = gym.make("SECR-Grasp-v0", object="box", scene_hook=hook)
+        u = env.unwrapped
+        env.reset(seed=0)
+        rest = np.full(3, -1.0, np.float32)
+        _, _, term, _, info = env.step(rest)
+        assert not term and not info["is_success"]
+        # Turn the free body upside down on its start pose: the parked objects go 2 m below it,
+        # through the floor.
+        q = u.objects["box"].qpos
+        u.data.qpos[q + 3 : q + 7] = (0.0, 1.0, 0.0, 0.0)
+        mujoco.mj_forward(u.model, u.data)
+        parked = {h.geom for n, h in u.objects.items() if n != "box"}
+        touching = {int(g) for c in u.data.contact[: u.data.ncon] for g in c.geom}
+        assert touching & parked
+        state = u._state()
+        if contact_sensors:
+            state.sensordata = u.data.sensordata[None].copy()
+        m = u.task._measure(np.zeros(1, dtype=int), state)
+        assert bool(m["other"][0])
 
 
 def test_random_object_and_randomisation_ranges():

@@ -468,13 +468,15 @@ def test_warp_cpu_device_grasp_episode_agrees_step_by_step():
     contact onset, wrap, release at 150, hold), one point per convex pair (multiccd=False).
 
     Every control step starts Warp from C's exact episode state (secr_env.analysis.
-    backend_agreement). Measured on this machine, steps 80-250: tip median 0.3 um, 95th
-    percentile 6 um, max 83 um (at the release impact) over the rows where both found the same
-    contacts; 3 of 340 rows differ in contact count (a grazing contact, |dist| ~ 0, found by one
-    and not the other), with a tip up to 0.36 mm off. Tolerances are those maxima with a margin
-    of about 2.5x (float32 in a stiff chain: a step's rounding is amplified by the solver), and
-    a wrong contact model misses them by orders of magnitude: with multiccd on, Warp's cylinder
-    multi-contact gives a tip median of 0.89 mm and 257 of 332 rows with other contacts.
+    backend_agreement). Measured on this machine (one free body for the four objects), steps
+    80-200, over the rows where both found the same contacts: tip median 0.3 um, 95th
+    percentile 10 um, max 0.37 mm (one row of the hold, step 194; the next 0.19 mm); 3 of 240
+    rows differ in contact count (a grazing contact, |dist| ~ 0, found by one and not the
+    other). The median and 95th percentile are bounded at about 3x what was measured (float32
+    in a stiff chain: a step's rounding is amplified by the solver), the maximum, a single row
+    of a heavy tail, at about 3x its value; a wrong contact model misses the median and the
+    percentile by orders of magnitude: with multiccd on, Warp's cylinder multi-contact gives a
+    tip median of 0.89 mm and 257 of 332 rows with other contacts.
     """
     from secr_env.analysis.backend_agreement import measure_agreement
 
@@ -493,8 +495,9 @@ def test_warp_cpu_device_grasp_episode_agrees_step_by_step():
     assert rep.step.size == 2 * 120 and s["rows_in_contact"] >= 0.8 * rep.step.size, s
     assert s["rows_flags_differ"] == 0, s  # terminated, truncated, is_success
     assert s["rows_contact_count_differs"] <= 0.05 * rep.step.size, s
-    assert s["tip_err_m_median"] <= 1e-5, s
-    assert s["tip_err_m_max"] <= 2e-4, s
+    assert s["tip_err_m_median"] <= 1e-6, s
+    assert s["tip_err_m_p95"] <= 3e-5, s
+    assert s["tip_err_m_max"] <= 1e-3, s
     assert s["object_err_m_max"] <= 1e-3, s
     assert s["tip_err_m_max_all_rows"] <= 2e-3, s
     assert s["reward_err_median"] <= 1e-4, s

@@ -5,12 +5,12 @@
        duster   120 x 50 x 35 mm, 60 g   (whiteboard duster: felt on a wooden block)
        cylinder radius 30 mm, length 100 mm, 60 g
      Every object's long axis lies along world y, across the bending plane (x-z), so the robot
-     wraps it the way a trunk wraps a log. Objects not in use are parked 1 m from the arm,
-     clear of the floor, frozen by gravity compensation, so they touch nothing; they keep their
-     collision filters (so that MuJoCo Warp, which shares filters between worlds, can give each
-     world its own object). gravcomp="1" here, not only at run time: MuJoCo skips gravity
-     compensation when no body had it at compile time (MjModel.ngravcomp == 0), and the parked
-     objects would fall for ever. -->
+     wraps it the way a trunk wraps a log. The four objects are the child bodies of one free
+     body, "object": the episode's object sits at its origin with its mass, the three others
+     are parked 2 m above it (in its frame) with zero mass (secr_env.tasks.grasp sets both at
+     reset), so they touch nothing and add no degrees of freedom (nv = robot + 6, not + 24;
+     the solver's cost grows with nv). No collision filter changes between episodes: MuJoCo
+     Warp, which shares filters between worlds, can then give each world its own object. -->
 <mujoco model="secr_grasp_scene">
   <include file="scene.xml"/>
   <compiler angle="radian" meshdir="../assets"/>
@@ -36,25 +36,24 @@
       <geom name="support_bar" type="capsule" fromto="0 -0.07 0 0 0.07 0" size="0.003"
             material="support_material" contype="0" conaffinity="0"/>
     </body>
-    <body name="object_box" gravcomp="1" pos="1.0 0.6 0.05">
-      <freejoint name="object_box_free"/>
-      <geom name="object_box_geom" type="box" size="0.03 0.05 0.025" mass="0.04"
-            material="object_material" friction="0.8 0.01 0.001" condim="4"/>
-    </body>
-    <body name="object_mouse" gravcomp="1" pos="1.0 0.9 0.05" quat="0 0.7071068 0.7071068 0">
-      <freejoint name="object_mouse_free"/>
-      <geom name="object_mouse_geom" type="mesh" mesh="computer_mouse_mesh" mass="0.08"
-            material="object_material" friction="0.8 0.01 0.001" condim="4"/>
-    </body>
-    <body name="object_duster" gravcomp="1" pos="1.0 1.2 0.05">
-      <freejoint name="object_duster_free"/>
-      <geom name="object_duster_geom" type="box" size="0.025 0.06 0.0175" mass="0.06"
-            material="object_material" friction="0.8 0.01 0.001" condim="4"/>
-    </body>
-    <body name="object_cylinder" gravcomp="1" pos="1.0 1.5 0.05" quat="0.7071068 0.7071068 0 0">
-      <freejoint name="object_cylinder_free"/>
-      <geom name="object_cylinder_geom" type="cylinder" size="0.03 0.05" mass="0.06"
-            material="object_material" friction="0.8 0.01 0.001" condim="4"/>
+    <body name="object" pos="1.0 0.6 0.05">
+      <freejoint name="object_free"/>
+      <body name="object_box" pos="0 0 2">
+        <geom name="object_box_geom" type="box" size="0.03 0.05 0.025" mass="0.04"
+              material="object_material" friction="0.8 0.01 0.001" condim="4"/>
+      </body>
+      <body name="object_mouse" pos="0 0 2" quat="0 0.7071068 0.7071068 0">
+        <geom name="object_mouse_geom" type="mesh" mesh="computer_mouse_mesh" mass="0.08"
+              material="object_material" friction="0.8 0.01 0.001" condim="4"/>
+      </body>
+      <body name="object_duster" pos="0 0 2">
+        <geom name="object_duster_geom" type="box" size="0.025 0.06 0.0175" mass="0.06"
+              material="object_material" friction="0.8 0.01 0.001" condim="4"/>
+      </body>
+      <body name="object_cylinder" pos="0 0 2" quat="0.7071068 0.7071068 0 0">
+        <geom name="object_cylinder_geom" type="cylinder" size="0.03 0.05" mass="0.06"
+              material="object_material" friction="0.8 0.01 0.001" condim="4"/>
+      </body>
     </body>
   </worldbody>
   <equality>

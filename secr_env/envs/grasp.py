@@ -18,6 +18,7 @@ from secr_env.tasks.grasp import (
     SIZE_RANGE,
     SIZE_SCALE_LIMITS,
     GraspTask,
+    activate_object,
     design_key,
 )
 
@@ -235,10 +236,7 @@ class GraspEnv(RollingDiskEnv):
     def _set_task_state(self, state: Any) -> None:
         super()._set_task_state(state["task"])
         h = self.objects[self.active]
-        for other in self.objects.values():
-            self.model.body_gravcomp[other.body] = 0.0 if other is h else 1.0
+        activate_object(self.model, self.objects, self.active, state["mass"], state["inertia"])
         self.model.geom_size[h.geom] = state["size"]
-        self.model.body_mass[h.body] = state["mass"]
-        self.model.body_inertia[h.body] = state["inertia"]
         self.model.geom_aabb[h.geom] = state["aabb"]
         self.model.geom_rbound[h.geom] = state["rbound"]

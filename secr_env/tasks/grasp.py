@@ -34,7 +34,7 @@ from secr_env.model import names as nm
 from secr_env.model.params import RobotParams, robot_family
 from secr_env.sim.robot import RobotIndex
 from secr_env.sim.state import BatchState
-from secr_env.tasks.base import Task, distance_m, sum3
+from secr_env.tasks.base import Task, distance_m, row_sums, sum3
 from secr_env.tasks.observation import ObservationLayout, field
 
 # and the constants and helpers below
@@ -106,7 +106,13 @@ CONTACT_SENSOR_SLOTS = 32
 
 @dataclass(frozen=True)
 class ObjectHandles:
-    """Ids of one object in a compiled grasp scene."""
+    """Ids of one object in a compiled grasp scene, and the constants it needs when active.
+
+    The four objects are child bodies of one free body (``object`` in
+    ``xml_templates/grasp_scene.xml``): ``qpos`` and ``qvel`` are that body's free joint, the
+    same for every object. ``quat`` is the object's start orientation (its body's fixed rotation
+    in the free body), ``park_pos`` where it sits in the free body's frame when not in use (m).
+    """
 
     name: str
     body: int
@@ -119,25 +125,84 @@ class ObjectHandles:
     base_inertia: np.ndarray
     park_pos: np.ndarray
     quat: np.ndarray
+    tree_bodies: np.ndarray
+    """The free body and the four object bodies (ids)."""
+    tree_invweight0: np.ndarray
+    """``body_invweight0`` of :attr:`tree_bodies` with this object active, (5, 2)."""
+    tree_subtreemass: np.ndarray
+    """``body_subtreemass`` of :attr:`tree_bodies` with this object active, kg, (5,)."""
+    dof_invweight0: np.ndarray
+    """``dof_invweight0`` of the free joint with this object active, (6,)."""
 
     @classmethod
-    def find(cls, model: mujoco.MjModel, name: str) -> ObjectHandles:
-        body = model.body(f"object_{name}").id
-        geom = model.geom(f"object_{name}_geom").id
-        joint = model.joint(f"object_{name}_free").id
-        return cls(
-            name=name,
-            body=body,
-            geom=geom,
-            qpos=int(model.jnt_qposadr[joint]),
-            qvel=int(model.jnt_dofadr[joint]),
-            weld=model.equality(f"support_hold_{name}").id,
-            base_size=model.geom_size[geom].copy(),
-            base_mass=float(model.body_mass[body]),
-            base_inertia=model.body_inertia[body].copy(),
-            park_pos=model.body_pos[body].copy(),
-            quat=model.body_quat[body].copy(),
-        )
+    def find_all(cls, model: mujoco.MjModel) -> dict[str, ObjectHandles]:
+        """The handles of every object of :data:`OBJECTS` in ``model`` (a grasp scene).
+
+        MuJoCo computes the constants that set a contact's softness (``body_invweight0``)
+        from the masses at compile time, when all four objects weigh on the free body. Each
+        object's constants are computed here with it as the free body's only mass, as a body
+        of its own would have them.
+        """
+        bodies = {n: model.body(f"object_{n}").id for n in OBJECTS}
+        root = int(model.body_rootid[bodies[OBJECTS[0]]])
+        joint = int(model.body_jntadr[root])
+        if joint < 0 or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+            raise ValueError("invalid grasp scene: the objects' root body has no free joint")
+        tree = np.array([root, *bodies.values()])
+        qvel = int(model.jnt_dofadr[joint])
+        probe = copy.copy(model)
+        probe_data = mujoco.MjData(probe)
+        handles = {}
+        for name, body in bodies.items():
+            for other in bodies.values():
+                on = other == body
+                probe.body_pos[other] = 0.0 if on else model.body_pos[other]
+                probe.body_mass[other] = model.body_mass[other] if on else 0.0
+                probe.body_inertia[other] = model.body_inertia[other] if on else 0.0
+            mujoco.mj_setConst(probe, probe_data)
+            invweight0 = probe.body_invweight0[tree].copy()
+            # The massless free body gets its object's: C MuJoCo weights a weld or contact by
+            # the object's body, MuJoCo Warp by the body it is welded to (the free body).
+            invweight0[0] = probe.body_invweight0[body]
+            geom = model.geom(f"object_{name}_geom").id
+            handles[name] = cls(
+                name=name,
+                body=body,
+                geom=geom,
+                qpos=int(model.jnt_qposadr[joint]),
+                qvel=qvel,
+                weld=model.equality(f"support_hold_{name}").id,
+                base_size=model.geom_size[geom].copy(),
+                base_mass=float(model.body_mass[body]),
+                base_inertia=model.body_inertia[body].copy(),
+                park_pos=model.body_pos[body].copy(),
+                quat=model.body_quat[body].copy(),
+                tree_bodies=tree,
+                tree_invweight0=invweight0,
+                tree_subtreemass=probe.body_subtreemass[tree].copy(),
+                dof_invweight0=probe.dof_invweight0[qvel : qvel + 6].copy(),
+            )
+        return handles
+
+
+def activate_object(
+    model: mujoco.MjModel,
+    objects: dict[str, ObjectHandles],
+    active: str,
+    mass_kg: float,
+    inertia: np.ndarray,
+) -> None:
+    """Make ``active`` the free body's object, of mass ``mass_kg`` and diagonal inertia
+    ``inertia`` (kg m^2, (3,)), at the free body's origin; park the others with zero mass."""
+    for name, h in objects.items():
+        on = name == active
+        model.body_pos[h.body] = 0.0 if on else h.park_pos
+        model.body_mass[h.body] = mass_kg if on else 0.0
+        model.body_inertia[h.body] = inertia if on else 0.0
+    h = objects[active]
+    model.body_invweight0[h.tree_bodies] = h.tree_invweight0
+    model.body_subtreemass[h.tree_bodies] = h.tree_subtreemass
+    model.dof_invweight0[h.qvel : h.qvel + 6] = h.dof_invweight0
 
 
 def _primitive_inertia(kind: int, size: np.ndarray, mass: float) -> np.ndarray:
@@ -162,27 +227,23 @@ def configure_objects(
 ) -> None:
     """Activate one object at ``pos`` (m, world) held by the support; park the others.
 
-    Parked objects float in place (gravity compensation) 1 m from the arm and clear of the
-    floor, so they touch nothing, and switching objects needs no recompilation. Every object
-    keeps its collision filters: batched backends that share filters between worlds (MuJoCo
-    Warp) can then give each world its own object. Size changes update the collision bounds
-    and inertia too.
+    Parked objects ride 2 m above the active one, in its frame, with no mass, so they touch
+    nothing, add nothing to the dynamics, and switching objects needs no recompilation. Every
+    object keeps its collision filters: batched backends that share filters between worlds
+    (MuJoCo Warp) can then give each world its own object. Size changes update the collision
+    bounds and inertia too.
     """
-    for name, h in objects.items():
-        on = name == active
-        model.body_gravcomp[h.body] = 0.0 if on else 1.0
-        data.eq_active[h.weld] = int(on)
-        adr = h.qpos
-        data.qpos[adr : adr + 3] = pos if on else h.park_pos
-        data.qpos[adr + 3 : adr + 7] = h.quat
-        data.qvel[h.qvel : h.qvel + 6] = 0.0
+    for h in objects.values():
+        data.eq_active[h.weld] = int(h.name == active)
     h = objects[active]
+    data.qpos[h.qpos : h.qpos + 3] = pos
+    data.qpos[h.qpos + 3 : h.qpos + 7] = (1.0, 0.0, 0.0, 0.0)  # the object's body turns it
+    data.qvel[h.qvel : h.qvel + 6] = 0.0
     kind = int(model.geom_type[h.geom])
     mass = h.base_mass * mass_scale
     if kind == mujoco.mjtGeom.mjGEOM_MESH:
         # A mesh cannot be rescaled at run time: mass only, inertia scaled with it.
-        model.body_mass[h.body] = mass
-        model.body_inertia[h.body] = h.base_inertia * mass_scale
+        inertia = h.base_inertia * mass_scale
     else:
         size = h.base_size * size_scale
         model.geom_size[h.geom] = size
@@ -190,8 +251,8 @@ def configure_objects(
         half = np.array([size[0], size[0], size[1]]) if n == 2 else size[:3]
         model.geom_aabb[h.geom, 3:] = half
         model.geom_rbound[h.geom] = float(np.linalg.norm(half))
-        model.body_mass[h.body] = mass
-        model.body_inertia[h.body] = _primitive_inertia(kind, size, mass)
+        inertia = _primitive_inertia(kind, size, mass)
+    activate_object(model, objects, active, mass, inertia)
     data.mocap_pos[0] = pos
     data.mocap_quat[0] = h.quat
 
@@ -398,7 +459,7 @@ class GraspTask(Task):
             nominal=nominal,
             size_range=self.size_range,
         )
-        self.objects = {n: ObjectHandles.find(model, n) for n in OBJECTS}
+        self.objects = ObjectHandles.find_all(model)
         handles = [self.objects[n] for n in OBJECTS]
         self._obj_body = np.array([h.body for h in handles])
         self._obj_geom = np.array([h.geom for h in handles])
@@ -410,6 +471,8 @@ class GraspTask(Task):
         self._robot_geoms = np.zeros(model.ngeom, dtype=bool)
         self._disk_geoms = model.body_geomadr[idx.disk_body]
         self._robot_geoms[self._disk_geoms] = True
+        self._object_geoms = np.zeros(model.ngeom, dtype=bool)
+        self._object_geoms[self._obj_geom] = True
 
         def sensor_adr(partner: str) -> np.ndarray:
             names = [nm.object_contact_sensor(n, partner) for n in OBJECTS]
@@ -744,7 +807,10 @@ class GraspTask(Task):
         n = np.bincount(rw, minlength=k)[ids]
         force = np.bincount(rw, weights=np.abs(s.contact_normal_force[robot]), minlength=k)
         force = force.astype(np.float64, copy=False)[ids]  # bincount of nothing gives int64
-        other = np.bincount(cw[touching & ~robot], minlength=k)[ids] > 0
+        # Anything else an object geom touches, a parked one's contacts included (a parked
+        # object rides on the active one: it can touch something only if that one tumbled).
+        any_object = self._object_geoms[g[:, 0]] | self._object_geoms[g[:, 1]]
+        other = np.bincount(cw[any_object & ~robot], minlength=k)[ids] > 0
         return n, force, other
 
     def _sensor_contacts(
@@ -762,5 +828,8 @@ class GraspTask(Task):
         for j in range(min(int(n.max(initial=0)), CONTACT_SENSOR_SLOTS)):
             # slot j: found, then the force in the contact frame (normal first)
             force = force + np.where(j < n, np.abs(sd[ids, adr + 4 * j + 1]), 0.0)
-        other = sd[ids, self._sensor_any[active]].astype(np.int64) > n
+        # every object's contacts with anything (the parked ones touch nothing unless the
+        # active one tumbled), beyond the active one's with the robot
+        found = row_sums(sd[ids[:, None], self._sensor_any]).astype(np.int64)
+        other = found > n
         return n, force, other

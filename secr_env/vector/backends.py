@@ -251,8 +251,9 @@ class WarpBackend(PhysicsBackend):
     """MuJoCo Warp on ``device`` (``"cuda:0"``, ``"cpu"``, or None for Warp's default).
 
     All worlds share one device model. Fields the single environment randomises per world
-    (object mass, inertia, size, collision bounds and gravity compensation, which parks the
-    objects not in use) are batched per world, so each world can hold its own object. Collision
+    (which object is active: the object bodies' positions in the free body, masses, inertias
+    and the constants that follow them; sizes and collision bounds) are batched per world, so
+    each world can hold its own object. Collision
     filters (``geom_contype``/``geom_conaffinity``) cannot differ between worlds in MuJoCo Warp;
     worlds whose filters differ (an edited model) raise ``NotImplementedError``.
 
@@ -271,12 +272,15 @@ class WarpBackend(PhysicsBackend):
     name = "warp"
     #: MjModel fields that may differ between worlds (batched on the device).
     PER_WORLD_FIELDS = (
+        "body_pos",
         "body_mass",
         "body_inertia",
+        "body_invweight0",
+        "body_subtreemass",
+        "dof_invweight0",
         "geom_size",
         "geom_aabb",
         "geom_rbound",
-        "body_gravcomp",
     )
     #: Per-world MjModel fields that MuJoCo Warp shares between worlds.
     SHARED_FIELDS = ("geom_contype", "geom_conaffinity")
