@@ -39,12 +39,15 @@ SECR-Grasp-v0: &secr_grasp
   normalize: {norm_obs: true, norm_reward: false}
   policy_kwargs: "dict(net_arch=dict(pi=[128, 128], vf=[128, 128]), activation_fn=nn.Tanh,
     log_std_init=-2.0, ortho_init=False)"
-# CCECR: the defaults. From scratch with the SECR's exploration and network (log_std -2,
-# 128x128) but these defaults' gamma 0.99 and 512-step rollouts, PPO found no CCECR grasp in
-# 200k steps (seed 0); the SECR's horizon is the next thing to try.
+# CCECR: the SECR's grasp settings with wider exploration (log_std -1, action std 0.37): the
+# CCECR's grasps command 60-100 % of the bending travel (the SECR's 20-30 %), and with log_std
+# -2 PPO found no CCECR grasp in 100-200k steps; with -1 it learns the fast model in 25-75k
+# steps, and on the full model one seed held each object 0.74-0.96 at 500k, another three of
+# the four (docs/training.md).
 CCECR-Grasp-v0: &ccecr_grasp
-  <<: *default
-  n_timesteps: 3000000
+  <<: *secr_grasp
+  policy_kwargs: "dict(net_arch=dict(pi=[128, 128], vf=[128, 128]), activation_fn=nn.Tanh,
+    log_std_init=-1.0, ortho_init=False)"
 # The fast planar model: the same settings as the full model's ids.
 SECRPlanar-Bend-v0: *default
 CCECRPlanar-Bend-v0: *default
