@@ -244,3 +244,21 @@ def test_the_scripted_grasp_squeezes_after_the_release():
             GraspPolicy(**bad)
     with pytest.raises(ValueError, match="release_s"):
         TunedGraspPolicy("secr", release_s=-1.0)
+
+
+def test_a_task_batched_after_resets_keeps_the_compiled_object_handles():
+    """Resets edit the model (the active object's size, mass and place in the free body): a
+    task made from it later (the batched vector env's) must keep the compiled sizes, masses
+    and parking places, not read the edited ones."""
+    env = gym.make("SECR-Grasp-v0")
+    u = env.unwrapped
+    fresh = {n: (h.base_mass, h.base_size.copy(), h.park_pos.copy()) for n, h in u.objects.items()}
+    for seed in range(6):
+        env.reset(seed=seed)
+    later = u.task.batched(3)
+    for name, (mass, size, park) in fresh.items():
+        h = later.objects[name]
+        assert h.base_mass == mass > 0
+        np.testing.assert_array_equal(h.base_size, size)
+        np.testing.assert_array_equal(h.park_pos, park)
+        assert np.linalg.norm(park) == pytest.approx(2.0)

@@ -408,6 +408,8 @@ class GraspTask(Task):
         nominal: each object's nominal centre, m, world frame (``GRASP_DESIGNS``).
         size_range: (low, high) of the randomised size factor of the box, duster and cylinder
             (multiples of nominal, drawn uniformly; :data:`SIZE_RANGE` by default).
+        objects: the objects' handles (:meth:`ObjectHandles.find_all` of ``model`` as
+            compiled; found in ``model`` when None, which must then be unedited).
     """
 
     REWARD_TERMS = REWARD_TERMS
@@ -440,6 +442,7 @@ class GraspTask(Task):
         randomize: bool,
         nominal: dict[str, tuple[float, float, float]],
         size_range: tuple[float, float] = SIZE_RANGE,
+        objects: dict[str, ObjectHandles] | None = None,
     ) -> None:
         self.size_range = (float(size_range[0]), float(size_range[1]))
         self.grasp_time_s = float(grasp_time_s)
@@ -459,7 +462,10 @@ class GraspTask(Task):
             nominal=nominal,
             size_range=self.size_range,
         )
-        self.objects = ObjectHandles.find_all(model)
+        # The handles hold the objects' compile-time sizes, masses and parking places; a task
+        # made later (batched) shares them, since resets have edited the model since.
+        self.objects = objects if objects is not None else ObjectHandles.find_all(model)
+        self._config["objects"] = self.objects
         handles = [self.objects[n] for n in OBJECTS]
         self._obj_body = np.array([h.body for h in handles])
         self._obj_geom = np.array([h.geom for h in handles])
