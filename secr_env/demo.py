@@ -119,8 +119,8 @@ def run_demo(
     """Run one episode; optionally write an MP4 and a JSON of the metrics.
 
     ``policy``: ``"scripted"`` (open-loop command profile) or ``"trained"`` (the policy shipped
-    with the package for the demo's env id, see :mod:`secr_env.policies.trained`; only the
-    SECR grasp has one). Both run in :func:`secr_env.policies.run_episode`. ``video`` needs
+    with the package for the demo's env id, see :mod:`secr_env.policies.trained`; the SECR
+    and CCECR grasps have one). Both run in :func:`secr_env.policies.run_episode`. ``video`` needs
     imageio and, without a display, ``MUJOCO_GL=egl`` (checked before the episode starts).
     Returns the metrics: success, final length (m), tip position (m), robot-object contacts,
     total bend (deg), simulated and wall time (s), steps and frames written.

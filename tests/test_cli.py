@@ -111,9 +111,9 @@ def _error_line(capsys, argv: list[str]) -> str:
             "secr-env: error: invalid width=0: allowed an integer >= 1",
         ),
         (
-            ["demo", "grasp", "--variant", "ccecr", "--policy", "trained"],
-            "secr-env: error: invalid env_id='CCECR-Grasp-v0': a shipped policy exists for "
-            "['SECR-Grasp-v0']",
+            ["demo", "curl", "--policy", "trained"],
+            "secr-env: error: invalid env_id='SECR-Bend-v0': a shipped policy exists for "
+            "['CCECR-Grasp-v0', 'SECR-Grasp-v0']",
         ),
         (["evaluate"], "secr-env: error: give the model once, as MODEL or --model MODEL"),
         (

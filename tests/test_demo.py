@@ -60,12 +60,13 @@ def test_bad_demo_arguments():
         run_demo("curl", "octopus", progress=False)
     with pytest.raises(ValueError, match="policy"):
         run_demo("grasp", "secr", policy="learned", progress=False)
-    with pytest.raises(ValueError, match="CCECR-Grasp-v0"):  # no policy is shipped for it
-        run_demo("grasp", "ccecr", policy="trained", progress=False)
+    with pytest.raises(ValueError, match="SECR-Bend-v0"):  # no policy is shipped for it
+        run_demo("curl", "secr", policy="trained", progress=False)
 
 
-def test_grasp_demo_with_the_shipped_policy_runs_from_observations():
-    m = run_demo("grasp", "secr", obj="cylinder", seed=1000, policy="trained", progress=False)
+@pytest.mark.parametrize("variant", ["secr", "ccecr"])
+def test_grasp_demo_with_the_shipped_policy_runs_from_observations(variant):
+    m = run_demo("grasp", variant, obj="cylinder", seed=1000, policy="trained", progress=False)
     assert m["policy"] == "trained" and not m["sim_unstable"]
     assert m["steps"] >= 150  # at least until the support is taken away at 3 s
 

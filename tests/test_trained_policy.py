@@ -136,26 +136,40 @@ def test_export_matches_sb3_predict(tmp_path, algo):
 
 
 # --- the shipped grasp policy ---------------------------------------------------------------
-def test_shipped_grasp_policy_gives_the_actions_it_always_gave():
+# Per shipped id: its action for the observation linspace(-1, 1) and its first action of the
+# episode with seed 1000, recorded when it was shipped.
+SHIPPED_ACTIONS = {
+    "SECR-Grasp-v0": (
+        [0.06667780131101608, 0.1383618414402008, -0.3453885316848755],
+        [0.710501492023468, -0.0005383729585446417, -0.0734814703464508],
+    ),
+    "CCECR-Grasp-v0": (
+        [-0.8207197785377502, -1.0, 0.6310551762580872],
+        [-0.6494722962379456, -0.2674393355846405, 0.018072109669446945],
+    ),
+}
+
+
+def test_every_shipped_policy_has_recorded_actions():
+    assert set(SHIPPED_ACTIONS) == set(SHIPPED)
+
+
+@pytest.mark.parametrize("env_id", sorted(SHIPPED_ACTIONS))
+def test_shipped_grasp_policy_gives_the_actions_it_always_gave(env_id):
     """The shipped file loads and gives the actions recorded when it was shipped (float32 of a
     float64 forward pass; 1e-6 allows another BLAS's rounding)."""
     from secr_env.policies import Policy, run_episode
 
-    actor = load_shipped("SECR-Grasp-v0")
+    actor = load_shipped(env_id)
     assert isinstance(actor, Policy)
     obs = np.linspace(-1, 1, actor.obs_dim)
-    expected = [0.06667780131101608, 0.1383618414402008, -0.3453885316848755]
+    expected, first_expected = SHIPPED_ACTIONS[env_id]
     np.testing.assert_allclose(actor.act(obs), expected, rtol=0, atol=1e-6)
     np.testing.assert_array_equal(actor.act(obs, {"time": 0.0}), actor.act(obs))
-    env = gym.make("SECR-Grasp-v0", **actor.metadata["env_kwargs"])
+    env = gym.make(env_id, **actor.metadata["env_kwargs"])
     first = []
     run_episode(env, actor, seed=1000, max_steps=1, on_step=lambda s: first.append(s.action))
-    np.testing.assert_allclose(
-        first[0],
-        [0.710501492023468, -0.0005383729585446417, -0.0734814703464508],
-        rtol=0,
-        atol=1e-6,
-    )
+    np.testing.assert_allclose(first[0], first_expected, rtol=0, atol=1e-6)
 
 
 def test_loaded_policies_are_policies(tmp_path):
@@ -193,16 +207,17 @@ SHIPPED_MARGIN = 0.15
 
 
 @pytest.mark.slow
-def test_shipped_grasp_policy_reaches_its_recorded_success_rate():
+@pytest.mark.parametrize("env_id", sorted(SHIPPED))
+def test_shipped_grasp_policy_reaches_its_recorded_success_rate(env_id):
     from secr_env.training.evaluation import evaluate
 
-    actor = load_shipped("SECR-Grasp-v0")
+    actor = load_shipped(env_id)
     recorded = actor.metadata["test_seeds"]
     assert recorded["seed"] == 1000 and recorded["episodes"] == SHIPPED_TEST_SEEDS
-    r = evaluate("shipped", "SECR-Grasp-v0", episodes=SHIPPED_TEST_SEEDS, seed=1000)
+    r = evaluate("shipped", env_id, episodes=SHIPPED_TEST_SEEDS, seed=1000)
     assert r["success_rate"] >= recorded["success_rate"] - SHIPPED_MARGIN, r
-    # and it is a real policy: random actions held 0 of 400 held-out objects (docs/history.md), so
-    # 5 of 20 cannot be luck
+    # and it is a real policy: random actions held none of 400 SECR held-out objects
+    # (docs/history.md) and of 200 CCECR ones (docs/training.md), so 5 of 20 cannot be luck
     assert r["success_rate"] >= 0.25, r
 
 

@@ -42,8 +42,8 @@ SECR-Grasp-v0: &secr_grasp
 # CCECR: the SECR's grasp settings with wider exploration (log_std -1, action std 0.37): the
 # CCECR's grasps command 60-100 % of the bending travel (the SECR's 20-30 %), and with log_std
 # -2 PPO found no CCECR grasp in 100-200k steps; with -1 it learns the fast model in 25-75k
-# steps, and on the full model one seed held each object 0.74-0.96 at 500k, another three of
-# the four (docs/training.md).
+# steps, and the full model's seed 1 holds every object (0.94-1.00 on validation seeds) at
+# 350k; the shipped CCECR policy continued it at learning rate 3e-5 (docs/training.md).
 CCECR-Grasp-v0: &ccecr_grasp
   <<: *secr_grasp
   policy_kwargs: "dict(net_arch=dict(pi=[128, 128], vf=[128, 128]), activation_fn=nn.Tanh,

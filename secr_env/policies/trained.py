@@ -25,7 +25,10 @@ from typing import Any, cast
 import numpy as np
 
 # Env id -> policy file inside ``secr_env/policies/data``.
-SHIPPED: dict[str, str] = {"SECR-Grasp-v0": "SECR-Grasp-v0_ppo.npz"}
+SHIPPED: dict[str, str] = {
+    "SECR-Grasp-v0": "SECR-Grasp-v0_ppo.npz",
+    "CCECR-Grasp-v0": "CCECR-Grasp-v0_ppo.npz",
+}
 
 _ACTIVATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "tanh": np.tanh,
