@@ -29,13 +29,13 @@ def main() -> None:
     if args.labels and len(args.labels) != len(args.runs):
         parser.error("--labels needs one label per run")
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.4), dpi=100)
-    names = [Path(run).resolve().name for run in args.runs]
+    paths = [Path(run).resolve() for run in args.runs]
+    names = [p.name for p in paths]
+    # runs of one id and seed share a name: then their parent tells them apart
+    defaults = [p.name if names.count(p.name) == 1 else f"{p.parent.name}/{p.name}" for p in paths]
     for i, run in enumerate(args.runs):
         d = np.load(Path(run) / "evaluations.npz")
-        path = Path(run).resolve()
-        # runs of one id and seed share a name: then their parent tells them apart
-        default = path.name if names.count(path.name) == 1 else f"{path.parent.name}/{path.name}"
-        label = args.labels[i] if args.labels else default
+        label = args.labels[i] if args.labels else defaults[i]
         ax1.plot(d["timesteps"], d["success_rate"], marker="o", label=label)
         ax2.plot(d["timesteps"], d["mean_reward"], marker="o", label=label)
     ax1.set(xlabel="timesteps", ylabel="evaluation success rate", ylim=(-0.02, 1.02))

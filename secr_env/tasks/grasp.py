@@ -149,7 +149,7 @@ class ObjectHandles:
         if joint < 0 or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
             raise ValueError("invalid grasp scene: the objects' root body has no free joint")
         tree = np.array([root, *bodies.values()])
-        qvel = int(model.jnt_dofadr[joint])
+        qpos, qvel = int(model.jnt_qposadr[joint]), int(model.jnt_dofadr[joint])
         probe = copy.copy(model)
         probe_data = mujoco.MjData(probe)
         handles = {}
@@ -169,7 +169,7 @@ class ObjectHandles:
                 name=name,
                 body=body,
                 geom=geom,
-                qpos=int(model.jnt_qposadr[joint]),
+                qpos=qpos,
                 qvel=qvel,
                 weld=model.equality(f"support_hold_{name}").id,
                 base_size=model.geom_size[geom].copy(),
