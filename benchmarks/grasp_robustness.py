@@ -13,9 +13,16 @@ object (:class:`secr_env.policies.ClosedLoopGraspPolicy`). Conditions:
   (x, y or z) before the usual +-3 mm randomisation. A seed whose start would overlap the
   arm (the environment refuses it) is counted as an invalid start and left out of the rate.
 
-Also reported per condition: the fraction of contact steps of the hold phase at the friction
-cone's limit (``cone_limit``, robot-object contacts whose friction uses > 95 % of the
-elliptic cone) when ``--cone`` is given.
+Also reported per condition when ``--cone`` is given, over the robot-object contacts of the
+hold phase (after release), sampled once per control step:
+
+* ``cone_limit_fraction``: the fraction of contact steps whose friction uses > 95 % of the
+  elliptic cone (sliding, torsional and rolling components, each over its coefficient);
+* ``cone_limit_force_fraction``: the share of the normal force that those contacts carry;
+* ``sliding_limit_fraction``: the fraction of contact steps whose sliding friction alone uses
+  > 95 % of the cone (the torsional and rolling torques left out);
+* ``cone_limit_dominant``: among the contacts at the limit, the fraction whose largest
+  normalised component is sliding, torsional or rolling.
 
 Run: ``PYTHONPATH=. python benchmarks/grasp_robustness.py --episodes 100 --seed 1000
 --noise 0,0.03,0.1 --offsets 0.01 --json out/grasp_robustness.json`` (``--jobs 2`` runs the
@@ -47,16 +54,29 @@ CONE_LIMIT = 0.95
 GRASP_POLICIES = {"open-loop": TunedGraspPolicy, "closed-loop": ClosedLoopGraspPolicy}
 
 
-def _cone_usage(model: mujoco.MjModel, data: mujoco.MjData, i: int, f6: np.ndarray) -> float:
-    """Friction-cone usage of contact ``i``: norm of (friction component / coefficient) over
-    the normal force (1 = on the elliptic cone)."""
+#: Names of the friction components of a condim-6 contact, in ``cone_limit_dominant``.
+CONE_COMPONENTS = ("sliding", "torsional", "rolling")
+
+
+def _cone_terms(
+    model: mujoco.MjModel, data: mujoco.MjData, i: int, f6: np.ndarray
+) -> tuple[float, np.ndarray]:
+    """Normal force (N) of contact ``i`` and its friction's cone usage by component, shape (3,):
+    the norm of (sliding, torsional, rolling) force or torque over its coefficient, divided by
+    the normal force; the norm of the three is the usage of the elliptic cone (1 = on it)."""
     c = data.contact[i]
     mujoco.mj_contactForce(model, data, i, f6)
+    parts = np.zeros(3)
     if f6[0] <= 0.0:
-        return 0.0
+        return 0.0, parts
     dim = int(c.dim)
-    mu = np.asarray(c.friction[: dim - 1])
-    return float(np.linalg.norm(f6[1:dim] / mu) / f6[0])
+    q = f6[1:dim] / np.asarray(c.friction[: dim - 1]) / f6[0]
+    parts[0] = np.hypot(q[0], q[1])
+    if dim >= 4:
+        parts[1] = abs(q[2])
+    if dim == 6:
+        parts[2] = np.hypot(q[3], q[4])
+    return float(f6[0]), parts
 
 
 def run_cell(
@@ -84,6 +104,8 @@ def run_cell(
     # when the first reset of an env raises, as an invalid offset's does. Seeded resets follow.
     env.reset(seed=seed)
     held, at_limit, contact_steps, invalid = 0, 0, 0, 0
+    sliding_limit, fn_total, fn_at_limit = 0, 0.0, 0.0
+    dominant = np.zeros(3, dtype=np.int64)
     f6 = np.zeros(6)
     for i in range(episodes):
         rng = np.random.default_rng([NOISE_SEED, seed + i])
@@ -105,8 +127,14 @@ def run_cell(
                 for k in range(u.data.ncon):
                     c = u.data.contact[k]
                     if g in (c.geom1, c.geom2):
+                        fn, parts = _cone_terms(u.model, u.data, k, f6)
                         contact_steps += 1
-                        at_limit += _cone_usage(u.model, u.data, k, f6) > CONE_LIMIT
+                        fn_total += fn
+                        sliding_limit += parts[0] > CONE_LIMIT
+                        if np.linalg.norm(parts) > CONE_LIMIT:
+                            at_limit += 1
+                            fn_at_limit += fn
+                            dominant[np.argmax(parts)] += 1
         held += bool(info["is_success"])
     valid = episodes - invalid
     lo, hi = wilson_interval(held, valid) if valid else (float("nan"), float("nan"))
@@ -123,8 +151,22 @@ def run_cell(
         "ci95": [lo, hi],
     }
     if cone:
-        out["cone_limit_fraction"] = at_limit / contact_steps if contact_steps else None
+        # no contact after release: the fractions are None
+        steps = contact_steps
+        out["contact_steps"] = steps
+        out["cone_limit_fraction"] = at_limit / steps if steps else None
+        out["cone_limit_force_fraction"] = fn_at_limit / fn_total if fn_total > 0 else None
+        out["sliding_limit_fraction"] = sliding_limit / steps if steps else None
+        out["cone_limit_dominant"] = (
+            dict(zip(CONE_COMPONENTS, (dominant / at_limit).tolist(), strict=True))
+            if at_limit
+            else None
+        )
     return out
+
+
+def _fmt(x: float | None) -> str:
+    return "-" if x is None else f"{x:.3f}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -179,8 +221,18 @@ def main(argv: list[str] | None = None) -> int:
         with ProcessPoolExecutor(args.jobs, mp_context=ctx) as pool:
             results = list(pool.map(run_cell, *zip(*cells, strict=True)))
     for r in results:
-        cone = r.get("cone_limit_fraction")
-        extra = f"  cone-limit {cone:.3f}" if cone is not None else ""
+        extra = ""
+        if r.get("cone_limit_fraction") is not None:
+            extra = "  cone-limit {} (force {}, sliding alone {})".format(
+                *(
+                    _fmt(r[k])
+                    for k in (
+                        "cone_limit_fraction",
+                        "cone_limit_force_fraction",
+                        "sliding_limit_fraction",
+                    )
+                )
+            )
         if r["invalid_starts"]:
             extra += f"  ({r['invalid_starts']} starts inside the arm, not run)"
         print(

@@ -173,6 +173,11 @@ def test_grasp_robustness_reports_rates_and_cone_use(tmp_path):
     (row,) = json.loads(out.read_text())
     assert row["episodes"] == 1 and row["held"] in (0, 1) and 0 <= row["ci95"][0] <= 1
     assert 0.0 <= row["cone_limit_fraction"] <= 1.0
+    if row["contact_steps"]:  # the decomposition of the cone use
+        assert 0.0 <= row["sliding_limit_fraction"] <= row["cone_limit_fraction"]
+        assert 0.0 <= row["cone_limit_force_fraction"] <= 1.0
+        if row["cone_limit_fraction"] > 0:
+            assert sum(row["cone_limit_dominant"].values()) == pytest.approx(1.0)
     # the closed-loop grasp, one episode 10 mm off along y
     argv += ["--noise", "", "--offsets", "0.01", "--policy", "closed-loop", "--json", str(out)]
     assert grasp_robustness.main(argv) == 0
