@@ -12,6 +12,11 @@ resets inside the loop. The report takes the best round of each tree and prints
 ``steps/s (this)``, ``steps/s (ref)`` and their ratio, so a speed change is one number from
 one run, not two numbers from two days.
 
+``--physics`` reports the thread CPU time of MuJoCo's physics step (``mujoco.mj_step``, timed
+call by call in the same loop) per physics step instead, and the ratio ref over this.
+``--ref-jacobian auto|sparse|dense`` sets the ref's ``model.opt.jacobian`` after it is built
+(for instance ``auto``, MuJoCo's default, to time a ref with the dense-Jacobian lever off).
+
 ``--vector-host K`` compares the batched vector env's host cost instead: each child steps a
 ``BatchedVectorEnv`` of K worlds (``cpu`` backend, one thread, seeded random actions) and
 reports the thread CPU time outside the backend's physics call (set-points, state, the task
@@ -34,12 +39,25 @@ ROOT = HERE.parent
 
 _CHILD = r"""
 import json, sys, time
+import mujoco
 import numpy as np
 import gymnasium as gym
 import secr_env
-env_id, steps = sys.argv[1], int(sys.argv[2])
+env_id, steps, physics, jacobian = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4]
+inner = [0.0, 0]
+if physics:
+    raw_step = mujoco.mj_step
+    def timed_step(*args):
+        t = time.thread_time()
+        raw_step(*args)
+        inner[0] += time.thread_time() - t
+        inner[1] += 1
+    mujoco.mj_step = timed_step
 env = gym.make(env_id)
+if jacobian:
+    env.unwrapped.model.opt.jacobian = int(getattr(mujoco.mjtJacobian, "mjJAC_" + jacobian.upper()))
 obs, info = env.reset(seed=1000)
+inner[:] = [0.0, 0]
 if "Grasp" in env_id:
     from secr_env.policies import ClosedLoopGraspPolicy
     policy = ClosedLoopGraspPolicy.for_env(env)
@@ -54,7 +72,11 @@ for _ in range(steps):
     if term or trunc:
         seed += 1
         obs, info = env.reset(seed=seed)
-print(json.dumps({"cpu_s": time.thread_time() - t0}))
+cpu_s = time.thread_time() - t0
+print(json.dumps({
+    "cpu_s": inner[0] / inner[1] if physics else cpu_s,
+    "jacobian": mujoco.mjtJacobian(env.unwrapped.model.opt.jacobian).name,
+}))
 """
 
 
@@ -86,13 +108,26 @@ print(json.dumps({"cpu_s": (total - inner[0]) / (steps * k)}))
 """
 
 
-def _run(tree: Path, env_id: str, steps: int, vector_k: int = 0) -> float:
-    """CPU seconds of the child's loop (``vector_k`` 0) or host seconds per world step."""
+JACOBIANS = ("auto", "sparse", "dense")
+
+
+def _run(
+    tree: Path,
+    env_id: str,
+    steps: int,
+    vector_k: int = 0,
+    physics: bool = False,
+    jacobian: str = "",
+) -> dict[str, Any]:
+    """``cpu_s``: CPU seconds of the child's loop (``vector_k`` 0), seconds per physics step
+    (``physics``) or host seconds per world step (``vector_k`` > 0). ``jacobian``: "" (the
+    model's own) or one of :data:`JACOBIANS`, set on the model after it is built; the single
+    env's child also reports the Jacobian its model stepped with (``jacobian``)."""
     env = dict(os.environ, PYTHONPATH=str(tree), OMP_NUM_THREADS="1")
     child = (
         [_VECTOR_CHILD, env_id, str(steps), str(vector_k)]
         if vector_k
-        else [_CHILD, env_id, str(steps)]
+        else [_CHILD, env_id, str(steps), str(int(physics)), jacobian]
     )
     out = subprocess.run(
         [sys.executable, "-c", *child],
@@ -102,12 +137,28 @@ def _run(tree: Path, env_id: str, steps: int, vector_k: int = 0) -> float:
         cwd=tree,
         check=True,
     )
-    return float(json.loads(out.stdout.strip().splitlines()[-1])["cpu_s"])
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def compare(ref: str, ids: list[str], steps: int, rounds: int, vector_k: int = 0) -> dict[str, Any]:
+def compare(
+    ref: str,
+    ids: list[str],
+    steps: int,
+    rounds: int,
+    vector_k: int = 0,
+    physics: bool = False,
+    ref_jacobian: str = "",
+) -> dict[str, Any]:
     """Best-of-``rounds`` steps/s of each id in this checkout and in ``ref`` (``vector_k`` 0),
-    or the batched vector env's host seconds per world step at K = ``vector_k``."""
+    the seconds per physics step (``physics``), or the batched vector env's host seconds per
+    world step at K = ``vector_k``. ``ref_jacobian`` ("" or one of :data:`JACOBIANS`) sets the
+    ref's Jacobian (not with ``vector_k``)."""
+    if ref_jacobian and (ref_jacobian not in JACOBIANS or vector_k):
+        raise ValueError(
+            f"invalid ref_jacobian={ref_jacobian!r}: allowed one of {JACOBIANS}, without vector_k"
+        )
+    if physics and vector_k:
+        raise ValueError("invalid physics=True with vector_k > 0: choose one mode")
     with tempfile.TemporaryDirectory(prefix="secr_ref_") as tmp:
         wt = Path(tmp) / "ref"
         subprocess.run(
@@ -123,12 +174,15 @@ def compare(ref: str, ids: list[str], steps: int, rounds: int, vector_k: int = 0
                 text=True,
             ).stdout.strip()
             best: dict[str, dict[str, float]] = {i: {"this": 1e9, "ref": 1e9} for i in ids}
+            jacobians: dict[str, dict[str, str]] = {i: {} for i in ids}
             for r in range(rounds):
                 for env_id in ids:
-                    order = [("this", ROOT), ("ref", wt)]
-                    for name, tree in order if r % 2 == 0 else order[::-1]:
-                        t = _run(tree, env_id, steps, vector_k)
-                        best[env_id][name] = min(best[env_id][name], t)
+                    order = [("this", ROOT, ""), ("ref", wt, ref_jacobian)]
+                    for name, tree, jac in order if r % 2 == 0 else order[::-1]:
+                        out = _run(tree, env_id, steps, vector_k, physics, jac)
+                        best[env_id][name] = min(best[env_id][name], float(out["cpu_s"]))
+                        if "jacobian" in out:
+                            jacobians[env_id][name] = out["jacobian"]
         finally:
             subprocess.run(
                 ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)],
@@ -137,6 +191,14 @@ def compare(ref: str, ids: list[str], steps: int, rounds: int, vector_k: int = 0
             )
     rows = {}
     for env_id, b in best.items():
+        if physics:
+            rows[env_id] = {
+                "this_s_per_physics_step": b["this"],
+                "ref_s_per_physics_step": b["ref"],
+                "ratio": b["ref"] / b["this"],
+                "jacobians": jacobians[env_id],
+            }
+            continue
         if vector_k:
             rows[env_id] = {
                 "this_host_s_per_world_step": b["this"],
@@ -145,8 +207,20 @@ def compare(ref: str, ids: list[str], steps: int, rounds: int, vector_k: int = 0
             }
             continue
         this, other = steps / b["this"], steps / b["ref"]
-        rows[env_id] = {"this_steps_per_s": this, "ref_steps_per_s": other, "ratio": this / other}
-    return {"ref": ref, "ref_commit": commit, "vector_k": vector_k, "rows": rows}
+        rows[env_id] = {
+            "this_steps_per_s": this,
+            "ref_steps_per_s": other,
+            "ratio": this / other,
+            "jacobians": jacobians[env_id],
+        }
+    return {
+        "ref": ref,
+        "ref_commit": commit,
+        "vector_k": vector_k,
+        "physics": physics,
+        "ref_jacobian": ref_jacobian or None,
+        "rows": rows,
+    }
 
 
 def main() -> None:
@@ -162,14 +236,33 @@ def main() -> None:
         metavar="K",
         help="compare the batched vector env's host time per world step at K worlds",
     )
+    ap.add_argument(
+        "--physics", action="store_true", help="compare the CPU time per physics step (mj_step)"
+    )
+    ap.add_argument(
+        "--ref-jacobian",
+        choices=JACOBIANS,
+        default="",
+        help="set the ref's model.opt.jacobian (e.g. auto: the dense-Jacobian lever off)",
+    )
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     if args.vector_host < 0:
         ap.error(f"invalid --vector-host {args.vector_host}: allowed K >= 1 (0: env steps/s)")
+    if args.vector_host and (args.physics or args.ref_jacobian):
+        ap.error("--vector-host cannot be combined with --physics or --ref-jacobian")
     head = subprocess.run(
         ["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True
     ).stdout.strip()
-    record = compare(args.ref, args.ids, args.steps, args.rounds, args.vector_host)
+    record = compare(
+        args.ref,
+        args.ids,
+        args.steps,
+        args.rounds,
+        args.vector_host,
+        args.physics,
+        args.ref_jacobian,
+    )
     sys.path.insert(0, str(HERE))
     from bench_model import environment  # the CPU model and the library versions
 
@@ -179,11 +272,19 @@ def main() -> None:
         steps=args.steps,
         rounds=args.rounds,
     )
-    print(f"this {head[:9]} against {args.ref} ({record['ref_commit'][:9]})")
+    jac = f", ref jacobian {args.ref_jacobian}" if args.ref_jacobian else ""
+    print(f"this {head[:9]} against {args.ref} ({record['ref_commit'][:9]}{jac})")
     if args.vector_host:
         print(f"host us per world step, K = {args.vector_host}")
+    if args.physics:
+        print("CPU us per physics step (mj_step); ratio ref / this")
     print(f"{'id':22s} {'this':>9s} {'ref':>9s} {'ratio':>6s}")
     for env_id, r in record["rows"].items():
+        if args.physics:
+            this_us = r["this_s_per_physics_step"] * 1e6
+            ref_us = r["ref_s_per_physics_step"] * 1e6
+            print(f"{env_id:22s} {this_us:9.1f} {ref_us:9.1f} {r['ratio']:6.2f}")
+            continue
         if args.vector_host:
             this_us = r["this_host_s_per_world_step"] * 1e6
             ref_us = r["ref_host_s_per_world_step"] * 1e6

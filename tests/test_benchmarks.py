@@ -269,6 +269,17 @@ def test_compare_ref_runs_both_trees(tmp_path: Path) -> None:
     this, ref = row["this_host_s_per_world_step"], row["ref_host_s_per_world_step"]
     assert _positive_finite(this) and _positive_finite(ref) and record["vector_k"] == 2
     assert row["ratio"] == pytest.approx(ref / this)
+    # --physics --ref-jacobian sparse: mj_step's time per step; only the ref's model changed
+    record = compare_ref.compare(
+        "HEAD", ["SECR-Bend-v0"], steps=3, rounds=1, physics=True, ref_jacobian="sparse"
+    )
+    row = record["rows"]["SECR-Bend-v0"]
+    this, ref = row["this_s_per_physics_step"], row["ref_s_per_physics_step"]
+    assert _positive_finite(this) and _positive_finite(ref) and record["physics"]
+    assert row["ratio"] == pytest.approx(ref / this)
+    assert row["jacobians"] == {"this": "mjJAC_DENSE", "ref": "mjJAC_SPARSE"}
+    with pytest.raises(ValueError, match="ref_jacobian"):
+        compare_ref.compare("HEAD", ["SECR-Bend-v0"], steps=3, rounds=1, ref_jacobian="fast")
 
 
 @pytest.mark.slow
