@@ -78,13 +78,14 @@ GRASP_DESIGNS: dict[str, dict[str, GraspDesign]] = {
         "cylinder": GraspDesign((0.065, 0.0, 0.400), 0.2),
     },
     "ccecr": {
-        "box": GraspDesign((0.0575, 0.0, 0.430), 0.6),
+        "box": GraspDesign((0.0575, 0.0, 0.430), 0.6, hold_squeeze=0.1),
         "mouse": GraspDesign((0.0575, 0.0, 0.430), 0.6, hold_squeeze=0.1),
         "duster": GraspDesign((0.0575, 0.0, 0.430), 0.8),
         "cylinder": GraspDesign((0.0575, 0.0, 0.430), 0.8),
     },
     # The fast model's CCECR (one rolling axis, no slides): the full model's table but the
-    # duster's level, which held it 54 of 100 there (level 0.7: 6/6 on design seeds).
+    # duster's level, which held it 54 of 100 there (level 0.7: 6/6 on design seeds), and
+    # the box without the squeeze (with it, 14 of 20 design seeds at noise std 0.1, not 20).
     "ccecr_planar": {
         "box": GraspDesign((0.0575, 0.0, 0.430), 0.6),
         "mouse": GraspDesign((0.0575, 0.0, 0.430), 0.6, hold_squeeze=0.1),
