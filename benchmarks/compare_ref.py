@@ -122,7 +122,7 @@ def _run(
     """``cpu_s``: CPU seconds of the child's loop (``vector_k`` 0), seconds per physics step
     (``physics``) or host seconds per world step (``vector_k`` > 0). ``jacobian``: "" (the
     model's own) or one of :data:`JACOBIANS`, set on the model after it is built; the single
-    env's child also reports the Jacobian its model stepped with (``jacobian``)."""
+    env's child also reports its model's Jacobian option (``jacobian``, e.g. "mjJAC_AUTO")."""
     env = dict(os.environ, PYTHONPATH=str(tree), OMP_NUM_THREADS="1")
     child = (
         [_VECTOR_CHILD, env_id, str(steps), str(vector_k)]
@@ -138,6 +138,13 @@ def _run(
         check=True,
     )
     return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def _time_unit(physics: bool, vector_k: int) -> str:
+    """The row key's unit of a mode that reports a time ("" for env steps/s)."""
+    if physics:
+        return "s_per_physics_step"
+    return "host_s_per_world_step" if vector_k else ""
 
 
 def compare(
@@ -189,30 +196,18 @@ def compare(
                 check=False,
                 capture_output=True,
             )
-    rows = {}
+    rows: dict[str, dict[str, Any]] = {}
+    unit = _time_unit(physics, vector_k)
     for env_id, b in best.items():
-        if physics:
-            rows[env_id] = {
-                "this_s_per_physics_step": b["this"],
-                "ref_s_per_physics_step": b["ref"],
-                "ratio": b["ref"] / b["this"],
-                "jacobians": jacobians[env_id],
-            }
-            continue
-        if vector_k:
-            rows[env_id] = {
-                "this_host_s_per_world_step": b["this"],
-                "ref_host_s_per_world_step": b["ref"],
-                "ratio": b["ref"] / b["this"],
-            }
-            continue
-        this, other = steps / b["this"], steps / b["ref"]
-        rows[env_id] = {
-            "this_steps_per_s": this,
-            "ref_steps_per_s": other,
-            "ratio": this / other,
-            "jacobians": jacobians[env_id],
-        }
+        if unit:  # times: the ratio is ref over this
+            rows[env_id] = {f"this_{unit}": b["this"], f"ref_{unit}": b["ref"]}
+            rows[env_id]["ratio"] = b["ref"] / b["this"]
+        else:
+            this, other = steps / b["this"], steps / b["ref"]
+            rows[env_id] = {"this_steps_per_s": this, "ref_steps_per_s": other}
+            rows[env_id]["ratio"] = this / other
+        if not vector_k:  # the batched child does not report the Jacobian
+            rows[env_id]["jacobians"] = jacobians[env_id]
     return {
         "ref": ref,
         "ref_commit": commit,
@@ -279,15 +274,10 @@ def main() -> None:
     if args.physics:
         print("CPU us per physics step (mj_step); ratio ref / this")
     print(f"{'id':22s} {'this':>9s} {'ref':>9s} {'ratio':>6s}")
+    unit = _time_unit(args.physics, args.vector_host)
     for env_id, r in record["rows"].items():
-        if args.physics:
-            this_us = r["this_s_per_physics_step"] * 1e6
-            ref_us = r["ref_s_per_physics_step"] * 1e6
-            print(f"{env_id:22s} {this_us:9.1f} {ref_us:9.1f} {r['ratio']:6.2f}")
-            continue
-        if args.vector_host:
-            this_us = r["this_host_s_per_world_step"] * 1e6
-            ref_us = r["ref_host_s_per_world_step"] * 1e6
+        if unit:
+            this_us, ref_us = r[f"this_{unit}"] * 1e6, r[f"ref_{unit}"] * 1e6
             print(f"{env_id:22s} {this_us:9.1f} {ref_us:9.1f} {r['ratio']:6.2f}")
             continue
         print(

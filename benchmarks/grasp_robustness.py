@@ -152,11 +152,10 @@ def run_cell(
     }
     if cone:
         # no contact after release: the fractions are None
-        steps = contact_steps
-        out["contact_steps"] = steps
-        out["cone_limit_fraction"] = at_limit / steps if steps else None
+        out["contact_steps"] = contact_steps
+        out["cone_limit_fraction"] = at_limit / contact_steps if contact_steps else None
         out["cone_limit_force_fraction"] = fn_at_limit / fn_total if fn_total > 0 else None
-        out["sliding_limit_fraction"] = sliding_limit / steps if steps else None
+        out["sliding_limit_fraction"] = sliding_limit / contact_steps if contact_steps else None
         out["cone_limit_dominant"] = (
             dict(zip(CONE_COMPONENTS, (dominant / at_limit).tolist(), strict=True))
             if at_limit
@@ -223,15 +222,9 @@ def main(argv: list[str] | None = None) -> int:
     for r in results:
         extra = ""
         if r.get("cone_limit_fraction") is not None:
+            keys = ("cone_limit_fraction", "cone_limit_force_fraction", "sliding_limit_fraction")
             extra = "  cone-limit {} (force {}, sliding alone {})".format(
-                *(
-                    _fmt(r[k])
-                    for k in (
-                        "cone_limit_fraction",
-                        "cone_limit_force_fraction",
-                        "sliding_limit_fraction",
-                    )
-                )
+                *map(_fmt, map(r.get, keys))
             )
         if r["invalid_starts"]:
             extra += f"  ({r['invalid_starts']} starts inside the arm, not run)"

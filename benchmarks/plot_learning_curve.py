@@ -33,8 +33,8 @@ def main() -> None:
     names = [p.name for p in paths]
     # runs of one id and seed share a name: then their parent tells them apart
     defaults = [p.name if names.count(p.name) == 1 else f"{p.parent.name}/{p.name}" for p in paths]
-    for i, run in enumerate(args.runs):
-        d = np.load(Path(run) / "evaluations.npz")
+    for i, path in enumerate(paths):
+        d = np.load(path / "evaluations.npz")
         label = args.labels[i] if args.labels else defaults[i]
         ax1.plot(d["timesteps"], d["success_rate"], marker="o", label=label)
         ax2.plot(d["timesteps"], d["mean_reward"], marker="o", label=label)
