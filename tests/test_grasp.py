@@ -262,3 +262,38 @@ def test_a_task_batched_after_resets_keeps_the_compiled_object_handles():
         np.testing.assert_array_equal(h.base_size, size)
         np.testing.assert_array_equal(h.park_pos, park)
         assert np.linalg.norm(park) == pytest.approx(2.0)
+
+
+@pytest.mark.parametrize(
+    ("env_id", "law"),
+    [
+        ("SECR-Grasp-v0", "uniform"),
+        ("CCECR-Grasp-v0", "material"),
+        ("SECRPlanar-Grasp-v0", "uniform"),
+        ("CCECRPlanar-Grasp-v0", "material"),
+    ],
+)
+def test_grasp_default_stiffness_law_is_the_printed_robots_where_it_is_the_same(env_id, law):
+    """The CCECR grasps with the printed robot's law: its disks are equal, so the material
+    law's joint stiffness is the uniform law's, bit for bit, and so is a trajectory. A tapered
+    robot keeps the uniform law (docs/grasp-physics.md); a law the user names is kept."""
+    env = gym.make(env_id)
+    assert env.unwrapped.params.stiffness_law == law
+    assert gym.make(env_id, robot={"stiffness_law": "material"}).unwrapped.params.stiffness_law == (
+        "material"
+    )
+    if law != "material":
+        return
+    other = gym.make(env_id, robot={"stiffness_law": "uniform"})
+    np.testing.assert_array_equal(
+        env.unwrapped.model.jnt_stiffness, other.unwrapped.model.jnt_stiffness
+    )
+    rng = np.random.default_rng(7)
+    for e in (env, other):
+        e.reset(seed=5)
+    for _ in range(25):
+        a = rng.uniform(-1.0, 1.0, 3).astype(np.float32)
+        o1, r1, *_ = env.step(a)
+        o2, r2, *_ = other.step(a)
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2

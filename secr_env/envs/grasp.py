@@ -9,6 +9,7 @@ import numpy as np
 
 from secr_env._checks import check_choice, check_real
 from secr_env.envs.base import RollingDiskEnv
+from secr_env.model.params import preset
 from secr_env.tasks.grasp import (
     GRASP_DESIGNS,
     HELD_MAX_DISPLACEMENT_M,
@@ -23,6 +24,22 @@ from secr_env.tasks.grasp import (
 )
 
 __all__ = ["HELD_MAX_DISPLACEMENT_M", "MAX_CONTACTS", "OBSERVATIONS", "GraspEnv"]
+
+
+def grasp_stiffness_law(variant: str, robot: dict[str, Any]) -> str:
+    """The stiffness law a grasp environment uses when ``robot`` does not name one.
+
+    ``"material"`` (the printed robot's) for a robot without taper (k = 1: the CCECR), where
+    every joint is the same and the two laws give the same stiffness, bit for bit (tested);
+    ``"uniform"`` for a tapered robot (the SECR), whose material law curls the tip into a coil
+    smaller than the objects before the base bends, so that no robust wrap of them was found
+    (docs/grasp-physics.md, "The printed robot's stiffness law").
+
+    Raises:
+        ValueError: an unknown ``variant`` or an invalid ``robot`` field (as
+            :func:`~secr_env.model.params.preset`).
+    """
+    return "material" if preset(variant, **robot).k == 1.0 else "uniform"
 
 
 def check_size_range(value: Any) -> tuple[float, float]:
@@ -54,10 +71,11 @@ class GraspEnv(RollingDiskEnv):
     and cylinder (multiples of nominal, within [0.1, 5]); a range whose largest object could
     start inside the straight arm is refused (ValueError).
 
-    The grasp environments use the ``uniform`` stiffness law by default (the paper's embodied
-    curve): with the ``material`` law the tip curls into a tight coil before the middle bends,
-    and no robust scripted wrap of the 5-6 cm objects has been found for it yet (pass
-    ``robot={"stiffness_law": "material"}`` to try it).
+    Stiffness law by default (:func:`grasp_stiffness_law`): the CCECR's is the printed robot's
+    ``material`` law, which for its equal disks is the same as ``uniform``; the SECR uses the
+    ``uniform`` law (the paper's embodied curve), because with the ``material`` law its tip curls
+    into a tight coil before the middle bends, and no robust scripted wrap of the 5-6 cm objects
+    has been found for it (pass ``robot={"stiffness_law": "material"}`` to try it).
 
     ## Action Space
     As :class:`~secr_env.envs.reach.BendEnv`.
@@ -146,7 +164,11 @@ class GraspEnv(RollingDiskEnv):
         self.randomize = bool(randomize)
         self.size_range = check_size_range(size_range)
         self.grasp_time_s, self.hold_time_s = float(grasp_time_s), float(hold_time_s)
-        merged = {"stiffness_law": "uniform", **(robot or {})}
+        merged = robot  # not a dict: the base class refuses it with its own message
+        if robot is None or isinstance(robot, dict):
+            merged = dict(robot or {})
+            if "stiffness_law" not in merged:
+                merged["stiffness_law"] = grasp_stiffness_law(variant, merged)
         super().__init__(variant=variant, robot=merged, scene="grasp_scene.xml", **kwargs)
         self._init_kwargs["robot"] = dict(robot or {})
         self.objects = self.task.objects
