@@ -4,7 +4,9 @@ For each robot (``--envs``), object and condition this runs the scripted grasp o
 ``--seed .. --seed + N - 1`` and reports the success rate with its 95 % Wilson interval.
 ``--policy open-loop`` (default) is the tuned bend profile of each object
 (:class:`secr_env.policies.TunedGraspPolicy`); ``--policy closed-loop`` steers it towards the
-object (:class:`secr_env.policies.ClosedLoopGraspPolicy`). Conditions:
+object (:class:`secr_env.policies.ClosedLoopGraspPolicy`); ``--policy contact-wrap`` is the wrap
+closed on contact (:class:`secr_env.policies.ContactWrapPolicy`, not tuned per object), with
+``--policy-kwargs`` (a JSON object) for its arguments. Conditions:
 
 * ``noise=S``: per-step Gaussian noise of std ``S`` on all three commands, clipped to
   [-1, 1]; the noise of episode ``seed`` comes from ``np.random.default_rng([12345, seed])``,
@@ -44,14 +46,21 @@ import numpy as np
 
 import secr_env  # noqa: F401
 from secr_env._io import write_text_atomic
-from secr_env.policies import ClosedLoopGraspPolicy, Policy, TunedGraspPolicy
+from secr_env.policies import ClosedLoopGraspPolicy, ContactWrapPolicy, Policy, TunedGraspPolicy
 from secr_env.tasks.grasp import OBJECTS
 from secr_env.training.evaluation import wilson_interval
 
 NOISE_SEED = 12345
 CONE_LIMIT = 0.95
-#: ``--policy`` values: the scripted grasp policy of a robot (its ``GRASP_DESIGNS`` rows).
-GRASP_POLICIES = {"open-loop": TunedGraspPolicy, "closed-loop": ClosedLoopGraspPolicy}
+#: ``--policy`` values: the scripted grasp policy of a robot (its ``GRASP_DESIGNS`` rows), or
+#: the contact-closed wrap; each makes the policy for an env and ``--policy-kwargs``.
+GRASP_POLICIES: dict[str, Any] = {
+    "open-loop": lambda env, **kw: TunedGraspPolicy.for_env(env),
+    "closed-loop": lambda env, **kw: ClosedLoopGraspPolicy.for_env(env),
+    "contact-wrap": lambda env, **kw: ContactWrapPolicy(**kw),
+}
+#: The policies that take ``--policy-kwargs``.
+POLICIES_WITH_KWARGS = ("contact-wrap",)
 
 
 #: Names of the friction components of a condim-6 contact, in ``cone_limit_dominant``.
@@ -89,6 +98,7 @@ def run_cell(
     cone: bool,
     env_kwargs: dict[str, Any],
     policy: str = "open-loop",
+    policy_kwargs: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Success count of the scripted grasp in one condition (see the module docstring)."""
     env = gym.make(env_id, object=obj, **env_kwargs)
@@ -99,7 +109,8 @@ def run_cell(
         off = np.zeros(3)
         off["xyz".index(axis)] = d
         options = {"object_offset_m": off}
-    script: Policy = GRASP_POLICIES[policy].for_env(env)  # the robot's designs, release time
+    # the robot's designs and release time, or the contact wrap's arguments
+    script: Policy = GRASP_POLICIES[policy](env, **(policy_kwargs or {}))
     # A plain first reset: gymnasium's passive env checker breaks (TypeError at the next step)
     # when the first reset of an env raises, as an invalid offset's does. Seeded resets follow.
     env.reset(seed=seed)
@@ -179,11 +190,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cone", action="store_true", help="report the cone-limit fraction")
     ap.add_argument("--env-kwargs", default="{}", help="JSON keyword arguments for gym.make")
     ap.add_argument("--policy", choices=sorted(GRASP_POLICIES), default="open-loop")
+    ap.add_argument("--policy-kwargs", default="{}", help="JSON arguments of --policy contact-wrap")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--json", default=None, help="write the results here (atomically)")
     args = ap.parse_args(argv)
     try:
         env_kwargs = json.loads(args.env_kwargs)
+        policy_kwargs = json.loads(args.policy_kwargs)
         noises = [float(x) for x in args.noise.split(",") if x]
         offsets = [float(x) for x in args.offsets.split(",") if x]
     except ValueError as exc:
@@ -195,13 +208,28 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 2
+    if not isinstance(policy_kwargs, dict) or (
+        policy_kwargs and args.policy not in POLICIES_WITH_KWARGS
+    ):
+        print(
+            f"secr-env: error: --policy-kwargs must be a JSON object, for --policy "
+            f"{' or '.join(POLICIES_WITH_KWARGS)} only",
+            file=sys.stderr,
+        )
+        return 2
+    if args.policy in POLICIES_WITH_KWARGS:
+        try:  # a bad argument is refused before any episode runs
+            GRASP_POLICIES[args.policy](None, **policy_kwargs)
+        except (TypeError, ValueError) as exc:
+            print(f"secr-env: error: --policy-kwargs: {exc}", file=sys.stderr)
+            return 2
     cells = []
     for env_id in args.envs.split(","):
         for obj in args.objects.split(","):
             for s in noises:
                 cells.append(
                     (env_id, obj, args.episodes, args.seed, s, None, args.cone, env_kwargs)
-                    + (args.policy,)
+                    + (args.policy, policy_kwargs)
                 )
             for d in offsets:
                 for axis in "xyz":
@@ -209,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
                         off = (axis, sign * d)
                         cells.append(
                             (env_id, obj, args.episodes, args.seed, 0.0, off, False, env_kwargs)
-                            + (args.policy,)
+                            + (args.policy, policy_kwargs)
                         )
     if args.jobs == 1:
         results = [run_cell(*cell) for cell in cells]

@@ -184,7 +184,18 @@ def test_grasp_robustness_reports_rates_and_cone_use(tmp_path):
     rows = json.loads(out.read_text())
     assert len(rows) == 6 and {r["policy"] for r in rows} == {"closed-loop"}
     assert {r["offset"] for r in rows} == {f"{a}:{d:+g}" for a in "xyz" for d in (0.01, -0.01)}
-    assert grasp_robustness.main(["--episodes", "0"]) == 2  # a user error, before any work
+    # the contact-closed wrap with its arguments, on the printed robot's law
+    argv = ["--envs", "SECR-Grasp-v0", "--objects", "box", "--episodes", "1", "--noise", "0"]
+    kw = ["--policy", "contact-wrap", "--policy-kwargs", '{"push_limit_n": 0.6, "repull": 0.2}']
+    law = ["--env-kwargs", '{"robot": {"stiffness_law": "material"}}', "--json", str(out)]
+    assert grasp_robustness.main([*argv, *kw, *law]) == 0
+    (row,) = json.loads(out.read_text())
+    assert row["policy"] == "contact-wrap" and row["held"] in (0, 1)
+    # user errors, before any work
+    assert grasp_robustness.main(["--episodes", "0"]) == 2
+    assert grasp_robustness.main(["--policy-kwargs", '{"repull": 0.1}']) == 2  # open loop
+    assert grasp_robustness.main([*kw[:3], '{"repull": -1}']) == 2
+    assert grasp_robustness.main([*kw[:3], '{"nope": 1}']) == 2
 
 
 def test_servo_response_compares_the_ideal_and_the_two_pole_servo(tmp_path):

@@ -297,3 +297,42 @@ def test_grasp_default_stiffness_law_is_the_printed_robots_where_it_is_the_same(
         o2, r2, *_ = other.step(a)
         np.testing.assert_array_equal(o1, o2)
         assert r1 == r2
+
+
+def test_contact_wrap_backs_off_a_push_and_repulls_after_the_release():
+    """With ``push_limit_n`` the closed wrap's command falls at ``rate_per_s`` while the contact
+    force is above the limit (and only before the release); ``repull`` is ramped in after the
+    release. Without them the command stays at the closing level (the policy's default)."""
+    from secr_env.policies import ContactWrapPolicy
+
+    def info(t, wrapped, force, released):
+        return {
+            "time": t,
+            "wrap_angle": 1.2 if wrapped else 0.0,
+            "contacts": 2 if wrapped else 0,
+            "object_pos": np.zeros(3),
+            "contact_force": force,
+            "released": released,
+        }
+
+    dt = 0.02
+    # 0-0.5 s rising, 0.5 s closes, 0.52-0.6 s pushing (2 N), 0.62-1.0 s light (0.5 N), then
+    # released at 1.0 s with the push still on: no back-off after the release.
+    script = [
+        (round(i * dt, 10), i >= 25, 2.0 if 26 <= i <= 30 or i >= 50 else 0.5, i >= 50)
+        for i in range(90)
+    ]
+    plain = ContactWrapPolicy()
+    pushy = ContactWrapPolicy(push_limit_n=1.0, repull=0.2, repull_s=0.5)
+    bends = {"plain": [], "pushy": []}
+    for t, wrapped, force, released in script:
+        bends["plain"].append(float(plain.act(None, info(t, wrapped, force, released))[0]))
+        bends["pushy"].append(float(pushy.act(None, info(t, wrapped, force, released))[0]))
+    closing = -1.0 + 0.8 * 0.5
+    assert plain.closed_at == pytest.approx((0.5, closing))
+    np.testing.assert_allclose(bends["plain"][25:], closing, atol=1e-6)
+    backoff = 0.8 * dt * 5  # five pushing steps at rate_per_s
+    np.testing.assert_allclose(bends["pushy"][31:50], closing - backoff, atol=1e-6)
+    # repull: half of it 0.25 s after the release, all of it from 0.5 s on
+    assert bends["pushy"][50 + 12] == pytest.approx(closing - backoff + 0.2 * 0.48, abs=1e-6)
+    np.testing.assert_allclose(bends["pushy"][75:], closing - backoff + 0.2, atol=1e-6)

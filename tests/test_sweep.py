@@ -197,6 +197,9 @@ def test_size_and_mass_reset_options_scale_the_object():
         ({"min_contacts": 0}, "min_contacts"),
         ({"squeeze": float("nan")}, "squeeze"),
         ({"steer_m": True}, "steer_m"),
+        ({"push_limit_n": 0.0}, "push_limit_n"),
+        ({"repull": -0.1}, "repull"),
+        ({"repull_s": 0.0}, "repull_s"),
     ],
 )
 def test_contact_wrap_policy_rejects_bad_arguments(kwargs, message):
@@ -264,3 +267,17 @@ def test_figures_and_summaries_of_a_table(tmp_path: Path):
     names = sorted(p.name for p in write_figures(tmp_path / "results.csv", tmp_path))
     assert names == ["envelope.png", "heatmap.png"]  # no payload bars: mass_scale not varied
     assert all((tmp_path / n).stat().st_size > 1000 for n in names)
+
+
+def test_every_shipped_sweep_configuration_loads_and_its_cells_check():
+    """The configurations under benchmarks/sweeps (the docs' commands) parse, and every cell's
+    inputs are ones its study reads (no simulation)."""
+    from secr_env.studies.cells import check_inputs
+    from secr_env.studies.sweep import load_config
+
+    paths = sorted((Path(__file__).parents[1] / "benchmarks" / "sweeps").glob("*.yml"))
+    assert len(paths) >= 9
+    for path in paths:
+        config = load_config(path)
+        for inputs in config.cells():
+            check_inputs(config.study, inputs)

@@ -243,6 +243,14 @@ class ContactWrapPolicy:
     The defaults were chosen once, on SECR cylinders of 0.33-1.67x the nominal radius (of
     three settings tried, the one that held all five); they are not tuned per object or robot.
 
+    Two options (off by default) keep the arm from pushing the object into its support, which
+    throws the object at the release: with ``push_limit_n`` the held command falls at
+    ``rate_per_s`` while the robot's contact force on the object (``info["contact_force"]``)
+    is above it, until the support is taken away; ``repull`` is then added over ``repull_s``,
+    once the arm carries the object. On the SECR with the printed robot's ``material`` law the
+    tip-first coil pressed the nominal objects into the support with 3-7 N, 8-18 times their
+    weight (docs/grasp-physics.md).
+
     Stateful (the level at which the wrap closed): :meth:`reset` clears it, and
     :func:`~secr_env.policies.run_episode` calls it at every reset.
 
@@ -254,6 +262,9 @@ class ContactWrapPolicy:
         squeeze_s: time (s, >= 0) over which the squeeze is added.
         steer_m: object offset across the plane (m, > 0) that commands one contraction servo's
             full travel.
+        push_limit_n: contact force (N, > 0) above which the closed wrap backs off before the
+            release; None: never.
+        repull: command added after the release (>= 0), over ``repull_s`` (s, > 0).
     """
 
     def __init__(
@@ -264,6 +275,9 @@ class ContactWrapPolicy:
         squeeze: float = 0.0,
         squeeze_s: float = 0.5,
         steer_m: float = 0.008,
+        push_limit_n: float | None = None,
+        repull: float = 0.0,
+        repull_s: float = 0.5,
     ) -> None:
         inf = math.inf
         check_real("rate_per_s", rate_per_s, 0.0, inf, hi_open=True, unit="1/s")
@@ -272,6 +286,13 @@ class ContactWrapPolicy:
         check_real("squeeze_s", squeeze_s, 0.0, inf, lo_open=False, hi_open=True, unit="s")
         check_real("steer_m", steer_m, 0.0, 1.0, hi_open=True, unit="m")
         check_int("min_contacts", min_contacts, 1)
+        if push_limit_n is not None:
+            check_real("push_limit_n", push_limit_n, 0.0, inf, hi_open=True, unit="N")
+        check_real("repull", repull, 0.0, 2.0, lo_open=False)
+        check_real("repull_s", repull_s, 0.0, inf, hi_open=True, unit="s")
+        self.push_limit_n = None if push_limit_n is None else float(push_limit_n)
+        self.repull = float(repull)
+        self.repull_s = float(repull_s)
         self.rate_per_s = float(rate_per_s)
         self.wrap_rad = float(wrap_rad)
         self.min_contacts = int(min_contacts)
@@ -283,10 +304,14 @@ class ContactWrapPolicy:
     def reset(self) -> None:
         """Forget the closed wrap (call at every episode start)."""
         self.closed_at: tuple[float, float] | None = None  # (time s, bend level) of the close
+        self._backoff = 0.0  # command taken off the closed wrap for push_limit_n
+        self._last_t: float | None = None  # time (s) of the previous step
+        self._released: tuple[float, float] | None = None  # (time s, command) at the release
 
     def act(self, obs: np.ndarray, info: Mapping[str, Any]) -> np.ndarray:
         """The action (float32, shape (3,)) for the step's ``info``: reads ``time`` (s),
-        ``wrap_angle`` (rad), ``contacts`` and ``object_pos`` (m)."""
+        ``wrap_angle`` (rad), ``contacts`` and ``object_pos`` (m); with ``push_limit_n`` or
+        ``repull`` also ``contact_force`` (N) and ``released``."""
         t = float(info["time"])
         if self.closed_at is None:
             bend = min(REST + self.rate_per_s * t, 1.0)
@@ -296,6 +321,17 @@ class ContactWrapPolicy:
         if self.closed_at is not None:
             t0, level = self.closed_at
             bend = min(_ramp(t, t0, self.squeeze_s, level, level + self.squeeze), 1.0)
+            released = bool(info.get("released", False))  # only the grasp task has it
+            if self.push_limit_n is not None and not released and self._last_t is not None:
+                if float(info["contact_force"]) > self.push_limit_n:
+                    self._backoff += self.rate_per_s * (t - self._last_t)
+            bend = max(bend - self._backoff, -1.0)
+            if self.repull > 0.0 and released:
+                if self._released is None:
+                    self._released = (t, bend)
+                t1, b1 = self._released
+                bend = min(_ramp(t, t1, self.repull_s, b1, b1 + self.repull), 1.0)
+        self._last_t = t
         d = min(max(float(info["object_pos"][1]) / self.steer_m, -1.0), 1.0)
         return _command(bend, REST + max(-d, 0.0), REST + max(d, 0.0))
 

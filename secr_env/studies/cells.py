@@ -52,7 +52,17 @@ STUDY_DEFAULTS: dict[str, dict[str, Any]] = {
     },
     "curl": {"variant": "secr", "level": 1.0, "duration_s": 3.0, "close_frac": 0.9},
 }
-_POLICY_ARGS = ("rate_per_s", "wrap_rad", "min_contacts", "squeeze", "squeeze_s", "steer_m")
+_POLICY_ARGS = (
+    "rate_per_s",
+    "wrap_rad",
+    "min_contacts",
+    "squeeze",
+    "squeeze_s",
+    "steer_m",
+    "push_limit_n",
+    "repull",
+    "repull_s",
+)
 #: Grasp controllers: the contact-closed wrap; the closed-loop grasp tuned per object at its
 #: nominal size (``ClosedLoopGraspPolicy``); the PPO policy shipped for SECR-Grasp-v0.
 CONTROLLERS = ("contact_wrap", "tuned", "shipped")
