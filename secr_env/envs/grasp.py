@@ -75,7 +75,9 @@ class GraspEnv(RollingDiskEnv):
     ``material`` law, which for its equal disks is the same as ``uniform``; the SECR uses the
     ``uniform`` law (the paper's embodied curve), because with the ``material`` law its tip curls
     into a tight coil before the middle bends, and no robust scripted wrap of the 5-6 cm objects
-    has been found for it (pass ``robot={"stiffness_law": "material"}`` to try it).
+    has been found for it (pass ``robot={"stiffness_law": "material"}`` to try it; the tuned
+    scripted grasps are the uniform law's, and the wrap that does best on it is
+    ``ContactWrapPolicy(push_limit_n=0.6, repull=0.2)``, docs/grasp-physics.md).
 
     ## Action Space
     As :class:`~secr_env.envs.reach.BendEnv`.
