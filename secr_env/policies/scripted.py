@@ -248,7 +248,7 @@ class ContactWrapPolicy:
     ``rate_per_s`` while the robot's contact force on the object (``info["contact_force"]``)
     is above it, until the support is taken away; ``repull`` is then added over ``repull_s``,
     once the arm carries the object. On the SECR with the printed robot's ``material`` law the
-    tip-first coil pressed the nominal objects into the support with 3-7 N, 8-18 times their
+    tip-first coil pressed the box, mouse and duster up into the support with 5-8 times their
     weight (docs/grasp-physics.md).
 
     Stateful (the level at which the wrap closed): :meth:`reset` clears it, and
