@@ -51,6 +51,8 @@ def test_params_are_frozen_and_replace_validates():
     ("field", "value", "match"),
     [
         ("k", 0.0, "k=0.0"),
+        ("bridge_thickness_exponent", -0.1, "bridge_thickness_exponent=-0.1"),
+        ("bridge_thickness_exponent", 2.5, "bridge_thickness_exponent=2.5"),
         ("k", -0.5, "k="),
         ("k", 1.2, "k=1.2"),
         ("k", float("nan"), "k="),
@@ -154,6 +156,7 @@ _FUZZ_RANGES = {
     "tendon_armature_kg": (0.0, 1e3, False),
     "timestep_s": (1e-4, 0.005, True),
     "contact_time_constant_s": (0.0, 1.0, False),
+    "bridge_thickness_exponent": (0.0, 2.0, False),
 }
 
 
@@ -191,3 +194,26 @@ def test_fuzz_parameters_inside_their_ranges_build_and_step():
             mujoco.mj_step(model, data)
         built += 1
     assert built >= 50  # the cross-field rules leave enough designs to mean something
+
+
+def test_bridge_thickness_exponent_sets_the_stiffness_law():
+    """Bridges thinning as the cube root of the disk radius give the uniform law's joints
+    (bend stiffness ~ r, axial ~ 1/r), to round-off; one thickness gives equal bend stiffness
+    at every joint; the default (scaled copies) gives stiffness ~ r^3."""
+    from secr_env.model.generator import joint_properties
+
+    p = preset("secr")
+    uniform = joint_properties(p.replace(stiffness_law="uniform"))
+    cube_root = joint_properties(p.replace(bridge_thickness_exponent=1.0 / 3.0))
+    np.testing.assert_allclose(
+        cube_root.bend_stiffness_nm_rad, uniform.bend_stiffness_nm_rad, rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        cube_root.axial_stiffness_n_m, uniform.axial_stiffness_n_m, rtol=1e-12
+    )
+    constant = joint_properties(p.replace(bridge_thickness_exponent=0.0)).bend_stiffness_nm_rad
+    np.testing.assert_allclose(constant, constant[0], rtol=1e-12)
+    scaled = joint_properties(p).bend_stiffness_nm_rad
+    r = np.array(p.rolling_radii_m())[1:]
+    np.testing.assert_allclose(scaled / scaled[0], (r / r[0]) ** 3, rtol=1e-12)
+    assert scaled[0] == constant[0] == cube_root.bend_stiffness_nm_rad[0]  # same first bridge

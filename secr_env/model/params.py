@@ -25,9 +25,10 @@ Choices where the paper is silent or inconsistent (documented here; measurements
   cites gives a tensile modulus of 26 MPa; with 70 kPa the printed SECR could not hold its own
   weight (base joint stiffness ~4e-4 N m/rad), so the default is 26 MPa.
 * **Bridges.** Each notch leaves two flexure bridges (one each side of the lumen) of thickness
-  ``bridge_thickness_ratio * r``, axial length ``bridge_length_ratio * r`` and width equal to the
-  tube wall; bending stiffness ``E w t^3 / (12 l)`` (two bridges) and axial stiffness of two
-  fixed-guided beams ``2 * 12 E I / l^3``.
+  ``bridge_thickness_ratio * r`` (for the default ``bridge_thickness_exponent`` 1), axial length
+  ``bridge_length_ratio * r`` and width equal to the tube wall; bending stiffness
+  ``E w t^3 / (12 l)`` (two bridges) and axial stiffness of two fixed-guided beams
+  ``2 * 12 E I / l^3``.
 """
 
 from __future__ import annotations
@@ -95,7 +96,8 @@ class RobotParams:
     stiffness_law: StiffnessLaw = "material"
     """``"material"``: joint stiffness from the TPU bridges (scales with r^3, so the tip curls
     first); ``"uniform"``: stiffness proportional to the tendon moment arm so that a uniform
-    tendon tension bends every joint by the same angle (the paper's idealised embodied curve)."""
+    tendon tension bends every joint by the same angle (the paper's idealised embodied curve); it
+    equals the material law with ``bridge_thickness_exponent`` 1/3."""
     youngs_modulus_pa: float = 26.0e6
     """Young's modulus of the printed TPU, Pa (Ultimaker TPU 95A data sheet: 26 MPa)."""
     poisson_ratio: float = 0.48
@@ -105,7 +107,13 @@ class RobotParams:
     solid_fraction: float = 0.7
     """Fraction of each disk's hollow-tube volume left after the notches are cut (0..1]."""
     bridge_thickness_ratio: float = 0.1
-    """Flexure bridge thickness over the joint's (smaller) rolling radius."""
+    """Flexure bridge thickness over the joint's (smaller) rolling radius, at the first joint."""
+    bridge_thickness_exponent: float = 1.0
+    """How the bridge thickness follows the disks along the arm (``material`` law), in [0, 2]:
+    ``t_j = bridge_thickness_ratio * r_0 * (r_j / r_0) ** exponent`` (r_j: joint j's smaller
+    rolling radius). 1: every bridge a scaled copy (stiffness ~ r^3, the tip bends first); 0:
+    one thickness (stiffness the same at every joint, the base bends first); 1/3: stiffness ~ r,
+    the ``uniform`` law's, so every joint bends equally (docs/model.md). No effect for k = 1."""
     bridge_length_ratio: float = 0.33
     """Flexure bridge axial length over the joint's rolling radius."""
     damping_time_s: float = 0.2
@@ -324,6 +332,7 @@ def _validate(p: RobotParams) -> None:
     _check_real(p, "density_kg_m3", 0.0, 1e5, unit="kg/m^3")
     _check_real(p, "solid_fraction", 0.0, 1.0)
     _check_real(p, "bridge_thickness_ratio", 0.0, 1.0)
+    _check_real(p, "bridge_thickness_exponent", 0.0, 2.0, lo_open=False)
     _check_real(p, "bridge_length_ratio", 0.0, 2.0)
     # Undamped TPU joints (0 s) diverged at the first reset; 0.01 s simulated stably.
     _check_real(p, "damping_time_s", _MIN_DAMPING_TIME_S, 10.0, lo_open=False, unit="s")
