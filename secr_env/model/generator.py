@@ -110,6 +110,7 @@ def joint_properties(p: RobotParams) -> JointProperties:
     # Bridges take the size of the smaller disk of the joint.
     rs, width = r[1:], 2.0 * (a[1:] - lum[1:])
     t = p.bridge_thickness_ratio * rs
+    # The general taper rounds differently from ratio * rs: the default keeps its own bits.
     if p.bridge_thickness_exponent != 1.0:
         t = p.bridge_thickness_ratio * rs[0] * (rs / rs[0]) ** p.bridge_thickness_exponent
     length = p.bridge_length_ratio * rs

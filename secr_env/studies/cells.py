@@ -29,6 +29,7 @@ reaches ``close_frac`` of the notch angle. Outputs: the closing order (joint ind
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from collections.abc import Callable
 from typing import Any
 
@@ -36,6 +37,7 @@ import numpy as np
 
 from secr_env.model import names as nm
 from secr_env.model.params import RobotParams
+from secr_env.policies import ContactWrapPolicy
 
 #: The study settings each study reads, with their defaults (``robot.*`` and ``policy.*``
 #: keys come on top; ``seed`` is always given).
@@ -52,17 +54,8 @@ STUDY_DEFAULTS: dict[str, dict[str, Any]] = {
     },
     "curl": {"variant": "secr", "level": 1.0, "duration_s": 3.0, "close_frac": 0.9},
 }
-_POLICY_ARGS = (
-    "rate_per_s",
-    "wrap_rad",
-    "min_contacts",
-    "squeeze",
-    "squeeze_s",
-    "steer_m",
-    "push_limit_n",
-    "repull",
-    "repull_s",
-)
+#: The ``policy.<arg>`` inputs: ContactWrapPolicy's arguments.
+_POLICY_ARGS = tuple(inspect.signature(ContactWrapPolicy).parameters)
 #: Grasp controllers: the contact-closed wrap; the closed-loop grasp tuned per object at its
 #: nominal size (``ClosedLoopGraspPolicy``); the PPO policy shipped for SECR-Grasp-v0.
 CONTROLLERS = ("contact_wrap", "tuned", "shipped")
@@ -131,7 +124,7 @@ def grasp_cell(inputs: dict[str, Any]) -> dict[str, Any]:
 
     import secr_env  # noqa: F401  (registers the ids)
     from secr_env.envs.registration import env_id
-    from secr_env.policies import ClosedLoopGraspPolicy, ContactWrapPolicy, run_episode
+    from secr_env.policies import ClosedLoopGraspPolicy, run_episode
     from secr_env.tasks.grasp import design_key
 
     settings, robot, policy_kw = _checked("grasp", inputs)
