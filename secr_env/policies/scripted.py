@@ -247,9 +247,9 @@ class ContactWrapPolicy:
     throws the object at the release: with ``push_limit_n`` the held command falls at
     ``rate_per_s`` while the robot's contact force on the object (``info["contact_force"]``)
     is above it, until the support is taken away; ``repull`` is then added over ``repull_s``,
-    once the arm carries the object. On the SECR with the printed robot's ``material`` law the
-    tip-first coil pressed the box, mouse and duster up into the support with 5-8 times their
-    weight (docs/grasp-physics.md).
+    once the arm carries the object. The SECR's tip-first coil on the printed robot's
+    ``material`` law presses the objects up into the support so (measurements:
+    docs/grasp-physics.md).
 
     Stateful (the level at which the wrap closed): :meth:`reset` clears it, and
     :func:`~secr_env.policies.run_episode` calls it at every reset.
