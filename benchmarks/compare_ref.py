@@ -1,16 +1,20 @@
 """Env steps/s of this checkout against another git ref, side by side, as ratios.
 
-    PYTHONPATH=. python benchmarks/compare_ref.py --ref REF [--ids ID ...] [--steps N]
-        [--rounds R] [--vector-host K] [--json FILE]
+    PYTHONPATH=. python benchmarks/compare_ref.py --ref REF [--ids ID ...] [--ref-ids ID ...]
+        [--load scripted|random] [--steps N] [--rounds R] [--vector-host K] [--json FILE]
 
 The ref is checked out into a temporary ``git worktree``. Each round runs, for every id, one
 child process per tree (this checkout, then the ref, alternating which goes first), which
 steps ``gym.make(ID)`` for ``--steps`` control steps and reports the thread CPU time of the
 stepping loop only (imports, model compilation and the first reset excluded). The load is the
 closed-loop scripted grasp for grasp ids and seeded uniform random actions otherwise, with
-resets inside the loop. The report takes the best round of each tree and prints
+resets inside the loop (``--load random``: random actions for every id, for refs without
+the closed-loop grasp). The report takes the best round of each tree and prints
 ``steps/s (this)``, ``steps/s (ref)`` and their ratio, so a speed change is one number from
 one run, not two numbers from two days.
+
+``--ref-ids`` (one per ``--ids`` entry) times a different id in the ref, for instance this
+checkout's fast model ``SECRPlanar-Grasp-v0`` against an older main's full ``SECR-Grasp-v0``.
 
 ``--physics`` reports the thread CPU time of MuJoCo's physics step (``mujoco.mj_step``, timed
 call by call in the same loop) per physics step instead, and the ratio ref over this.
@@ -44,6 +48,7 @@ import numpy as np
 import gymnasium as gym
 import secr_env
 env_id, steps, physics, jacobian = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1", sys.argv[4]
+load = sys.argv[5]
 inner = [0.0, 0]
 if physics:
     raw_step = mujoco.mj_step
@@ -58,7 +63,7 @@ if jacobian:
     env.unwrapped.model.opt.jacobian = int(getattr(mujoco.mjtJacobian, "mjJAC_" + jacobian.upper()))
 obs, info = env.reset(seed=1000)
 inner[:] = [0.0, 0]
-if "Grasp" in env_id:
+if "Grasp" in env_id and load == "scripted":
     from secr_env.policies import ClosedLoopGraspPolicy
     policy = ClosedLoopGraspPolicy.for_env(env)
     act = lambda obs, info: policy.act(obs, info)
@@ -109,6 +114,7 @@ print(json.dumps({"cpu_s": (total - inner[0]) / (steps * k)}))
 
 
 JACOBIANS = ("auto", "sparse", "dense")
+LOADS = ("scripted", "random")
 
 
 def _run(
@@ -118,6 +124,7 @@ def _run(
     vector_k: int = 0,
     physics: bool = False,
     jacobian: str = "",
+    load: str = "scripted",
 ) -> dict[str, Any]:
     """``cpu_s``: CPU seconds of the child's loop (``vector_k`` 0), seconds per physics step
     (``physics``) or host seconds per world step (``vector_k`` > 0). ``jacobian``: "" (the
@@ -127,7 +134,7 @@ def _run(
     child = (
         [_VECTOR_CHILD, env_id, str(steps), str(vector_k)]
         if vector_k
-        else [_CHILD, env_id, str(steps), str(int(physics)), jacobian]
+        else [_CHILD, env_id, str(steps), str(int(physics)), jacobian, load]
     )
     out = subprocess.run(
         [sys.executable, "-c", *child],
@@ -155,11 +162,22 @@ def compare(
     vector_k: int = 0,
     physics: bool = False,
     ref_jacobian: str = "",
+    ref_ids: list[str] | None = None,
+    load: str = "scripted",
 ) -> dict[str, Any]:
     """Best-of-``rounds`` steps/s of each id in this checkout and in ``ref`` (``vector_k`` 0),
     the seconds per physics step (``physics``), or the batched vector env's host seconds per
     world step at K = ``vector_k``. ``ref_jacobian`` ("" or one of :data:`JACOBIANS`) sets the
-    ref's Jacobian (not with ``vector_k``)."""
+    ref's Jacobian (not with ``vector_k``). ``ref_ids`` (None: ``ids``) are the ids the ref
+    runs, one per entry of ``ids``; ``load`` (one of :data:`LOADS`) is the single env's load:
+    the closed-loop scripted grasp on grasp ids, or random actions for every id."""
+    ref_ids = list(ids) if ref_ids is None else list(ref_ids)
+    if len(ref_ids) != len(ids):
+        raise ValueError(
+            f"invalid ref_ids of length {len(ref_ids)}: allowed one per id ({len(ids)})"
+        )
+    if load not in LOADS:
+        raise ValueError(f"invalid load={load!r}: allowed one of {LOADS}")
     if ref_jacobian and (ref_jacobian not in JACOBIANS or vector_k):
         raise ValueError(
             f"invalid ref_jacobian={ref_jacobian!r}: allowed one of {JACOBIANS}, without vector_k"
@@ -183,10 +201,10 @@ def compare(
             best: dict[str, dict[str, float]] = {i: {"this": 1e9, "ref": 1e9} for i in ids}
             jacobians: dict[str, dict[str, str]] = {i: {} for i in ids}
             for r in range(rounds):
-                for env_id in ids:
-                    order = [("this", ROOT, ""), ("ref", wt, ref_jacobian)]
-                    for name, tree, jac in order if r % 2 == 0 else order[::-1]:
-                        out = _run(tree, env_id, steps, vector_k, physics, jac)
+                for env_id, ref_id in zip(ids, ref_ids, strict=True):
+                    order = [("this", ROOT, "", env_id), ("ref", wt, ref_jacobian, ref_id)]
+                    for name, tree, jac, run_id in order if r % 2 == 0 else order[::-1]:
+                        out = _run(tree, run_id, steps, vector_k, physics, jac, load)
                         best[env_id][name] = min(best[env_id][name], float(out["cpu_s"]))
                         if "jacobian" in out:
                             jacobians[env_id][name] = out["jacobian"]
@@ -208,12 +226,15 @@ def compare(
             rows[env_id]["ratio"] = this / other
         if not vector_k:  # the batched child does not report the Jacobian
             rows[env_id]["jacobians"] = jacobians[env_id]
+    for env_id, ref_id in zip(ids, ref_ids, strict=True):
+        rows[env_id]["ref_id"] = ref_id
     return {
         "ref": ref,
         "ref_commit": commit,
         "vector_k": vector_k,
         "physics": physics,
         "ref_jacobian": ref_jacobian or None,
+        "load": load,
         "rows": rows,
     }
 
@@ -222,6 +243,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--ref", required=True, help="git ref to compare against (e.g. a tag)")
     ap.add_argument("--ids", nargs="+", default=["SECR-Bend-v0", "SECR-Grasp-v0"])
+    ap.add_argument(
+        "--ref-ids",
+        nargs="+",
+        default=None,
+        help="the ids the ref runs, one per --ids entry (default: the same ids)",
+    )
+    ap.add_argument(
+        "--load",
+        choices=LOADS,
+        default="scripted",
+        help="scripted: the closed-loop grasp on grasp ids, random actions otherwise; "
+        "random: random actions on every id",
+    )
     ap.add_argument("--steps", type=int, default=500)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument(
@@ -244,6 +278,11 @@ def main() -> None:
     args = ap.parse_args()
     if args.vector_host < 0:
         ap.error(f"invalid --vector-host {args.vector_host}: allowed K >= 1 (0: env steps/s)")
+    if args.ref_ids is not None and len(args.ref_ids) != len(args.ids):
+        ap.error(
+            f"invalid --ref-ids: {len(args.ref_ids)} given, allowed one per --ids entry "
+            f"({len(args.ids)})"
+        )
     if args.vector_host and (args.physics or args.ref_jacobian):
         ap.error("--vector-host cannot be combined with --physics or --ref-jacobian")
     head = subprocess.run(
@@ -257,6 +296,8 @@ def main() -> None:
         args.vector_host,
         args.physics,
         args.ref_jacobian,
+        args.ref_ids,
+        args.load,
     )
     sys.path.insert(0, str(HERE))
     from bench_model import environment  # the CPU model and the library versions
@@ -273,15 +314,17 @@ def main() -> None:
         print(f"host us per world step, K = {args.vector_host}")
     if args.physics:
         print("CPU us per physics step (mj_step); ratio ref / this")
-    print(f"{'id':22s} {'this':>9s} {'ref':>9s} {'ratio':>6s}")
+    print(f"load: {args.load}")
+    print(f"{'id':22s} {'ref id':22s} {'this':>9s} {'ref':>9s} {'ratio':>6s}")
     unit = _time_unit(args.physics, args.vector_host)
     for env_id, r in record["rows"].items():
         if unit:
             this_us, ref_us = r[f"this_{unit}"] * 1e6, r[f"ref_{unit}"] * 1e6
-            print(f"{env_id:22s} {this_us:9.1f} {ref_us:9.1f} {r['ratio']:6.2f}")
+            print(f"{env_id:22s} {r['ref_id']:22s} {this_us:9.1f} {ref_us:9.1f} {r['ratio']:6.2f}")
             continue
         print(
-            f"{env_id:22s} {r['this_steps_per_s']:9.0f} {r['ref_steps_per_s']:9.0f} "
+            f"{env_id:22s} {r['ref_id']:22s} {r['this_steps_per_s']:9.0f} "
+            f"{r['ref_steps_per_s']:9.0f} "
             f"{r['ratio']:6.2f}"
         )
     if args.json:

@@ -291,6 +291,26 @@ def test_compare_ref_runs_both_trees(tmp_path: Path) -> None:
     assert row["jacobians"] == {"this": "mjJAC_DENSE", "ref": "mjJAC_SPARSE"}
     with pytest.raises(ValueError, match="ref_jacobian"):
         compare_ref.compare("HEAD", ["SECR-Bend-v0"], steps=3, rounds=1, ref_jacobian="fast")
+    # --ref-ids: the ref runs another id (the full model against this tree's fast model);
+    # --load random: random actions on a grasp id too
+    record = compare_ref.compare(
+        "HEAD",
+        ["SECRPlanar-Grasp-v0"],
+        steps=3,
+        rounds=1,
+        physics=True,
+        ref_ids=["SECR-Grasp-v0"],
+        load="random",
+    )
+    row = record["rows"]["SECRPlanar-Grasp-v0"]
+    assert row["ref_id"] == "SECR-Grasp-v0" and record["load"] == "random"
+    this, ref = row["this_s_per_physics_step"], row["ref_s_per_physics_step"]
+    assert _positive_finite(this) and _positive_finite(ref)
+    assert row["ratio"] == pytest.approx(ref / this)
+    with pytest.raises(ValueError, match="ref_ids"):
+        compare_ref.compare("HEAD", ["SECR-Bend-v0"], steps=3, rounds=1, ref_ids=["a", "b"])
+    with pytest.raises(ValueError, match="load"):
+        compare_ref.compare("HEAD", ["SECR-Bend-v0"], steps=3, rounds=1, load="noisy")
 
 
 @pytest.mark.slow
