@@ -182,7 +182,9 @@ def build_parser() -> ArgumentParser:
     """The ``secr-env`` parser with every sub-command (``args.func`` runs the command)."""
     parser = ArgumentParser(
         prog=PROG,
-        description=__doc__.splitlines()[0],
+        description="Rolling-disk continuum robots (SECR, CCECR) in MuJoCo: generate, simulate, "
+        "validate against the paper's closed forms, train and evaluate grasping policies, and "
+        "run design studies. 'secr-env COMMAND --help' for one command's options.",
     )
     sub = parser.add_subparsers(dest="command", required=True)
 
