@@ -232,8 +232,10 @@ def _compare_md(res: dict[str, Any]) -> str:
         "|---|---:|---:|---:|",
     ]
     for env_id, r in res["rows"].items():
+        ref_id = r.get("ref_id", env_id)
+        label = env_id if ref_id == env_id else f"{env_id} (ref: {ref_id})"
         lines.append(
-            f"| {env_id} | {r['this_steps_per_s']:,.0f} | {r['ref_steps_per_s']:,.0f} | "
+            f"| {label} | {r['this_steps_per_s']:,.0f} | {r['ref_steps_per_s']:,.0f} | "
             f"{r['ratio']:.2f} |"
         )
     return "\n".join(lines)

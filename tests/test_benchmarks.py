@@ -254,6 +254,22 @@ def test_run_all_speed_and_vector_sections(tmp_path: Path) -> None:
     assert "bench_speed.py" in md and "bench_vector.py" in md
 
 
+def test_compare_section_names_the_refs_own_id() -> None:
+    rows = {
+        "SECR-Bend-v0": {"this_steps_per_s": 2.0, "ref_steps_per_s": 1.0, "ratio": 2.0},
+        "SECRPlanar-Grasp-v0": {
+            "this_steps_per_s": 3.0,
+            "ref_steps_per_s": 1.0,
+            "ratio": 3.0,
+            "ref_id": "SECR-Grasp-v0",
+        },
+    }
+    res = {"this_commit": "a" * 40, "ref": "v0", "ref_commit": "b" * 40, "rounds": 1}
+    md = run_all._compare_md(res | {"steps": 10, "rows": rows})
+    assert "| SECR-Bend-v0 | 2 | 1 | 2.00 |" in md
+    assert "| SECRPlanar-Grasp-v0 (ref: SECR-Grasp-v0) | 3 | 1 | 3.00 |" in md
+
+
 def test_compare_ref_runs_both_trees(tmp_path: Path) -> None:
     import subprocess
 
