@@ -11,7 +11,13 @@ import numpy as np
 import pytest
 
 import secr_env  # noqa: F401
-from secr_env.policies import ClosedLoopGraspPolicy, GraspPolicy, NoisyPolicy, run_episode
+from secr_env.policies import (
+    ClosedLoopGraspPolicy,
+    ContactWrapPolicy,
+    GraspPolicy,
+    NoisyPolicy,
+    run_episode,
+)
 from secr_env.tasks.grasp import OBJECTS
 
 NOISE_SEED = 12345  # as benchmarks/grasp_robustness.py: every model variant sees one noise
@@ -99,3 +105,20 @@ def test_closed_loop_grasp_survives_command_noise(env_id, seeds, obj):
         noisy = NoisyPolicy(policy, 0.03, np.random.default_rng([NOISE_SEED, seed]))
         held += bool(run_episode(env, noisy, seed=seed).success)
     assert held >= 0.9 * seeds, held
+
+
+@pytest.mark.parametrize("obj", OBJECTS)
+def test_fast_model_on_the_printed_robots_law_grasps_under_command_noise(obj):
+    """The fast model (one rolling axis, no contraction slides) on the printed robot's
+    ``material`` law: the contact-closed wrap with its push limit (0.6 N) and re-pull (0.2),
+    the settings chosen on the full model, holds every object under noise std 0.03, design
+    seeds 200-209. Target >= 0.90 per object, as for the scripted grasp above. Measured on
+    100 held-out seeds: 1.00 / 1.00 / 1.00 / 0.95 (box / mouse / duster / cylinder); the full
+    model on the same law and wrap: 0.00-0.71 (docs/grasp-physics.md)."""
+    env = gym.make("SECRPlanar-Grasp-v0", object=obj, robot={"stiffness_law": "material"})
+    policy = ContactWrapPolicy(push_limit_n=0.6, repull=0.2)
+    held = 0
+    for seed in range(200, 210):
+        noisy = NoisyPolicy(policy, 0.03, np.random.default_rng([NOISE_SEED, seed]))
+        held += bool(run_episode(env, noisy, seed=seed).success)
+    assert held >= 9, held
