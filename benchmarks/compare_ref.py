@@ -29,7 +29,6 @@ code, ``info``, autoresets) per world step; the ratio is the ref's time over thi
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import subprocess
@@ -40,6 +39,8 @@ from typing import Any
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+from secr_env.cli import ArgumentParser  # noqa: E402
 
 _CHILD = r"""
 import json, sys, time
@@ -147,6 +148,21 @@ def _run(
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def check_ref_ids(ids: list[str], ref_ids: list[str] | None) -> list[str]:
+    """The ids the ref runs: ``ref_ids``, one per entry of ``ids`` (None: ``ids`` themselves).
+
+    Raises:
+        ValueError: ``ref_ids`` of another length than ``ids``.
+    """
+    if ref_ids is None:
+        return list(ids)
+    if len(ref_ids) != len(ids):
+        raise ValueError(
+            f"invalid ref_ids of length {len(ref_ids)}: allowed one per id ({len(ids)})"
+        )
+    return list(ref_ids)
+
+
 def _time_unit(physics: bool, vector_k: int) -> str:
     """The row key's unit of a mode that reports a time ("" for env steps/s)."""
     if physics:
@@ -171,11 +187,7 @@ def compare(
     ref's Jacobian (not with ``vector_k``). ``ref_ids`` (None: ``ids``) are the ids the ref
     runs, one per entry of ``ids``; ``load`` (one of :data:`LOADS`) is the single env's load:
     the closed-loop scripted grasp on grasp ids, or random actions for every id."""
-    ref_ids = list(ids) if ref_ids is None else list(ref_ids)
-    if len(ref_ids) != len(ids):
-        raise ValueError(
-            f"invalid ref_ids of length {len(ref_ids)}: allowed one per id ({len(ids)})"
-        )
+    ref_ids = check_ref_ids(ids, ref_ids)
     if load not in LOADS:
         raise ValueError(f"invalid load={load!r}: allowed one of {LOADS}")
     if ref_jacobian and (ref_jacobian not in JACOBIANS or vector_k):
@@ -240,7 +252,7 @@ def compare(
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(description=__doc__.split("\n\n")[0])  # errors: one line, exit 2
     ap.add_argument("--ref", required=True, help="git ref to compare against (e.g. a tag)")
     ap.add_argument("--ids", nargs="+", default=["SECR-Bend-v0", "SECR-Grasp-v0"])
     ap.add_argument(
@@ -278,11 +290,10 @@ def main() -> None:
     args = ap.parse_args()
     if args.vector_host < 0:
         ap.error(f"invalid --vector-host {args.vector_host}: allowed K >= 1 (0: env steps/s)")
-    if args.ref_ids is not None and len(args.ref_ids) != len(args.ids):
-        ap.error(
-            f"invalid --ref-ids: {len(args.ref_ids)} given, allowed one per --ids entry "
-            f"({len(args.ids)})"
-        )
+    try:
+        check_ref_ids(args.ids, args.ref_ids)
+    except ValueError as exc:
+        ap.error(f"--ref-ids: {exc}")
     if args.vector_host and (args.physics or args.ref_jacobian):
         ap.error("--vector-host cannot be combined with --physics or --ref-jacobian")
     head = subprocess.run(
@@ -324,11 +335,9 @@ def main() -> None:
             continue
         print(
             f"{env_id:22s} {r['ref_id']:22s} {r['this_steps_per_s']:9.0f} "
-            f"{r['ref_steps_per_s']:9.0f} "
-            f"{r['ratio']:6.2f}"
+            f"{r['ref_steps_per_s']:9.0f} {r['ratio']:6.2f}"
         )
     if args.json:
-        sys.path.insert(0, str(ROOT))
         from secr_env._io import write_text_atomic
 
         write_text_atomic(args.json, json.dumps(record, indent=2))

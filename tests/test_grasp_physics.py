@@ -39,6 +39,16 @@ def _scripted(env, obj: str, variant: str, seed: int, noise: float, steps: int |
     return info
 
 
+def _held_under_noise(env, policy, seeds, noise: float = 0.03) -> int:
+    """Episodes of ``seeds`` that ``policy`` holds under per-step command noise of std
+    ``noise`` (each seed's noise from ``[NOISE_SEED, seed]``, as the benchmark's)."""
+    held = 0
+    for seed in seeds:
+        noisy = NoisyPolicy(policy, noise, np.random.default_rng([NOISE_SEED, seed]))
+        held += bool(run_episode(env, noisy, seed=seed).success)
+    return held
+
+
 @pytest.mark.parametrize("obj", ["box", "cylinder"])
 def test_held_object_at_rest_barely_penetrates_the_arm(obj):
     """Contacts of two timesteps' time constant: a held object sinks < 0.5 mm into the arm at
@@ -99,11 +109,7 @@ def test_closed_loop_grasp_survives_command_noise(env_id, seeds, obj):
     SECR; 10 for the CCECR, which holds 0.99-1.00 over 100 held-out seeds, to keep the suite
     short. One case per object so that they run in parallel."""
     env = gym.make(env_id, object=obj)
-    policy = ClosedLoopGraspPolicy.for_env(env)
-    held = 0
-    for seed in range(200, 200 + seeds):
-        noisy = NoisyPolicy(policy, 0.03, np.random.default_rng([NOISE_SEED, seed]))
-        held += bool(run_episode(env, noisy, seed=seed).success)
+    held = _held_under_noise(env, ClosedLoopGraspPolicy.for_env(env), range(200, 200 + seeds))
     assert held >= 0.9 * seeds, held
 
 
@@ -116,11 +122,7 @@ def test_fast_model_on_the_printed_robots_law_grasps_under_command_noise(obj):
     100 held-out seeds: 1.00 / 1.00 / 1.00 / 0.95 (box / mouse / duster / cylinder); the full
     model on the same law and wrap: 0.00-0.71 (docs/grasp-physics.md)."""
     env = gym.make("SECRPlanar-Grasp-v0", object=obj, robot={"stiffness_law": "material"})
-    policy = ContactWrapPolicy(push_limit_n=0.6, repull=0.2)
-    held = 0
-    for seed in range(200, 210):
-        noisy = NoisyPolicy(policy, 0.03, np.random.default_rng([NOISE_SEED, seed]))
-        held += bool(run_episode(env, noisy, seed=seed).success)
+    held = _held_under_noise(env, ContactWrapPolicy(push_limit_n=0.6, repull=0.2), range(200, 210))
     assert held >= 9, held
 
 
