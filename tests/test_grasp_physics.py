@@ -130,11 +130,17 @@ def test_fast_model_on_the_printed_robots_law_grasps_under_command_noise(obj):
 def test_scripted_grasp_is_converged_in_the_timestep(obj):
     """The default 2 ms timestep is converged for the scripted grasp on the default (uniform)
     law: at 1 ms the closed-loop grasp holds the same held-out episodes (seeds 1000-1002; it
-    held 20 of 20 per object on seeds 1000-1019 at both). On the ``material`` law the 2 ms
-    default is not converged (held-out rates moved by up to 0.68 per object at 1 ms,
-    docs/grasp-physics.md), which is why that law's results name their timestep."""
-    for timestep in (0.002, 0.001):
-        env = gym.make("SECR-Grasp-v0", object=obj, robot={"timestep_s": timestep})
+    held 20 of 20 per object on seeds 1000-1019 in each case), both with the 2 ms default's
+    contacts (time constant 4 ms: only the integration step changes) and with the 1 ms
+    default's (two timesteps, 2 ms). On the ``material`` law the 2 ms default is not converged
+    (held-out rates moved by up to 0.68 per object at 1 ms, docs/grasp-physics.md), which is
+    why that law's results name their timestep."""
+    for robot in (
+        {},
+        {"timestep_s": 0.001, "contact_time_constant_s": 0.004},
+        {"timestep_s": 0.001},
+    ):
+        env = gym.make("SECR-Grasp-v0", object=obj, robot=robot)
         policy = ClosedLoopGraspPolicy.for_env(env)
         held = [bool(run_episode(env, policy, seed=s).success) for s in range(1000, 1003)]
-        assert all(held), (timestep, held)
+        assert all(held), (robot, held)

@@ -77,7 +77,9 @@ class GraspEnv(RollingDiskEnv):
     into a tight coil before the middle bends, and no robust scripted wrap of the 5-6 cm objects
     has been found for it (pass ``robot={"stiffness_law": "material"}`` to try it; the tuned
     scripted grasps are the uniform law's, and the wrap that does best on it is
-    ``ContactWrapPolicy(push_limit_n=0.6, repull=0.2)``, docs/grasp-physics.md).
+    ``ContactWrapPolicy(push_limit_n=0.6, repull=0.2)``; on the full model this law needs
+    ``timestep_s=0.001`` with ``contact_time_constant_s=0.004``, its 2 ms default is not
+    converged for it: docs/grasp-physics.md).
 
     ## Action Space
     As :class:`~secr_env.envs.reach.BendEnv`.
