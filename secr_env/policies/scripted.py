@@ -248,7 +248,7 @@ class ContactWrapPolicy:
     ``rate_per_s`` while the robot's contact force on the object (``info["contact_force"]``)
     is above it, until the support is taken away; ``repull`` is then added over ``repull_s``,
     once the arm carries the object. The SECR's tip-first coil on the printed robot's
-    ``material`` law presses the objects up into the support so (measurements:
+    ``material`` law pushes the objects up into the support this way (measurements:
     docs/grasp-physics.md).
 
     Stateful (the level at which the wrap closed): :meth:`reset` clears it, and
